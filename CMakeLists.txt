@@ -26,9 +26,13 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(GEOTET_SANITIZE)
-  # No recovery: any undefined behaviour fails the test that hit it.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  # No recovery: any undefined behaviour fails the test that hit it. Invalid
+  # enum loads alone are recoverable, so that tests/sanitizer/ubsan.supp can
+  # suppress the one in CGAL's parallel mesher; halt_on_error=1 (the scripts'
+  # UBSAN_OPTIONS) still stops on every other one.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize-recover=enum
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize-recover=enum)
 endif()
 
 # Every dependency comes from Debian 12's packages (scripts/install-deps.sh installs them).

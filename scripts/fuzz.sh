@@ -17,6 +17,8 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${GEOTET_FUZZ_BUILD_DIR:-$root/build-fuzz}
+# Invalid enum loads are built recoverable (CMakeLists.txt): still stop on them.
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$root/tests/sanitizer/ubsan.supp}
 seconds=${1:-5}
 shift || true
 formats=("$@")

@@ -11,6 +11,6 @@ jobs=${GEOTET_JOBS:-2}
 cmake -S "$root" -B "$build" -DGEOTET_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 nice -n 10 cmake --build "$build" -j "$jobs"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-exitcode=86:detect_leaks=1:strict_string_checks=1}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-exitcode=86:print_stacktrace=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-exitcode=86:print_stacktrace=1:halt_on_error=1:suppressions=$root/tests/sanitizer/ubsan.supp}
 [ $# -gt 0 ] || set -- -LE long
 nice -n 10 ctest --test-dir "$build" --output-on-failure -j "$jobs" "$@"
