@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <queue>
 #include <tuple>
 
 #include "geotet/error.hpp"
@@ -46,6 +47,7 @@ const char* to_string(Check check) {
     case Check::short_feature_edge: return "short-feature-edge";
     case Check::near_tangent: return "near-tangent";
     case Check::feature_corner: return "feature-corner";
+    case Check::close_curves: return "close-curves";
     case Check::free_border: return "free-border";
   }
   return "?";
@@ -113,6 +115,7 @@ class Validator {
     check_orientation();
     check_free_borders();
     check_feature_corners();
+    check_close_curves();
     if (options_.topology_only) return std::move(report_);
     report(progress_, "checking triangle pairs", 0.3);
     check_t_junctions(check_triangle_pairs());
@@ -564,6 +567,109 @@ class Validator {
         add(Check::feature_corner, std::move(p));
       }
       i = j;
+    }
+  }
+
+  // Feature curves closer to each other than curve_distance (0: half the
+  // median edge, a gap the input's own resolution cannot show): CGAL's protecting balls on two curves may not overlap, so they
+  // shrink to about half the gap along it. Two feature edges closer than that
+  // count only when the way between them along the feature curves is more than
+  // kDetourFactor times their gap: near a corner curves are close because they
+  // meet (check_feature_corners judges the angle there), not because they run
+  // side by side. Reported once per pair of curves (chains of feature edges
+  // between vertices with other than two of them), where they are closest.
+  void check_close_curves() {
+    constexpr double kDetourFactor = 4;
+    const double limit = options_.curve_distance > 0 ? options_.curve_distance : 0.5 * report_.median_edge;
+    if (!(limit > 0)) return;
+    std::vector<std::array<std::uint32_t, 2>> edges;  // feature edges, lo < hi, sorted
+    std::vector<std::uint32_t> degree(c_.vertices.size(), 0);
+    for (const auto& [v, w] : feature_ends_) {
+      ++degree[v];
+      if (v < w) edges.push_back({v, w});
+    }
+    std::sort(edges.begin(), edges.end());
+    auto edge_index = [&](std::uint32_t a, std::uint32_t b) {
+      const std::array<std::uint32_t, 2> e{std::min(a, b), std::max(a, b)};
+      return static_cast<std::uint32_t>(std::lower_bound(edges.begin(), edges.end(), e) - edges.begin());
+    };
+    // Curves: edges joined through vertices of degree two (feature_ends_ is sorted by vertex).
+    DisjointSets curves(edges.size());
+    for (std::size_t i = 0; i + 1 < feature_ends_.size(); ++i) {
+      const std::uint32_t v = feature_ends_[i].first;
+      if (degree[v] == 2 && feature_ends_[i + 1].first == v)
+        curves.join(edge_index(v, feature_ends_[i].second), edge_index(v, feature_ends_[i + 1].second));
+    }
+    // Whether the feature curves lead from edge a to edge b within `reach` (a Dijkstra bounded by it).
+    auto linked_within = [&](std::uint32_t a, std::uint32_t b, double reach) {
+      std::map<std::uint32_t, double> best{{edges[a][0], 0.0}, {edges[a][1], 0.0}};
+      using Item = std::pair<double, std::uint32_t>;
+      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+      queue.push({0.0, edges[a][0]});
+      queue.push({0.0, edges[a][1]});
+      while (!queue.empty()) {
+        const auto [d, v] = queue.top();
+        queue.pop();
+        if (d > best[v]) continue;
+        if (v == edges[b][0] || v == edges[b][1]) return true;
+        auto range = std::equal_range(feature_ends_.begin(), feature_ends_.end(), std::make_pair(v, 0u),
+                                      [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (auto it = range.first; it != range.second; ++it) {
+          const double next = d + distance(P(v), P(it->second));
+          if (next > reach) continue;
+          auto [found, inserted] = best.emplace(it->second, next);
+          if (inserted || next < found->second) {
+            found->second = next;
+            queue.push({next, it->second});
+          }
+        }
+      }
+      return false;
+    };
+    std::vector<Box> boxes;
+    boxes.reserve(edges.size());
+    for (std::uint32_t e = 0; e < edges.size(); ++e) {
+      double lo[3], hi[3];
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(P(edges[e][0])[k], P(edges[e][1])[k]) - limit / 2;
+        hi[k] = std::max(P(edges[e][0])[k], P(edges[e][1])[k]) + limit / 2;
+      }
+      boxes.emplace_back(lo, hi, e);
+    }
+    struct Closest {
+      double distance;
+      std::uint32_t a, b;  // edges
+    };
+    std::map<std::pair<std::uint32_t, std::uint32_t>, Closest> pairs;  // by curve pair
+    CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
+      std::uint32_t a = x.info(), b = y.info();
+      const double d = std::sqrt(CGAL::squared_distance(K::Segment_3(points_[edges[a][0]], points_[edges[a][1]]),
+                                                        K::Segment_3(points_[edges[b][0]], points_[edges[b][1]])));
+      if (d >= limit || linked_within(a, b, kDetourFactor * d)) return;
+      std::uint32_t ca = curves.find(a), cb = curves.find(b);
+      if (ca > cb) std::swap(a, b), std::swap(ca, cb);
+      const auto key = std::make_pair(ca, cb);
+      auto it = pairs.find(key);
+      // Ties broken by edge index: the box algorithm's order is its own.
+      if (it == pairs.end())
+        pairs.emplace(key, Closest{d, a, b});
+      else if (std::tie(d, a, b) < std::tie(it->second.distance, it->second.a, it->second.b))
+        it->second = Closest{d, a, b};
+    });
+    for (const auto& [key, closest] : pairs) {
+      Problem p;
+      p.edges = {edges[closest.a], edges[closest.b]};
+      for (const auto& e : p.edges) {
+        auto [first, last] = edges_->find(e[0], e[1]);
+        for (const EdgeUse* u = first; u != last; ++u) {
+          const std::uint32_t s = surface_of(u->triangle);
+          if (std::find(p.surfaces.begin(), p.surfaces.end(), s) == p.surfaces.end()) p.surfaces.push_back(s);
+        }
+        if (first != last) p.triangles.push_back(site(first->triangle));
+      }
+      p.where = 0.5 * (midpoint(P(p.edges[0][0]), P(p.edges[0][1])) + midpoint(P(p.edges[1][0]), P(p.edges[1][1])));
+      p.value = closest.distance;
+      add(Check::close_curves, std::move(p));
     }
   }
 

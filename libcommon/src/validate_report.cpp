@@ -62,6 +62,7 @@ const char* meaning(Check check) {
     case Check::short_feature_edge: return "feature-curve edges far shorter than the median edge";
     case Check::near_tangent: return "edges where two surfaces meet at a small dihedral angle";
     case Check::feature_corner: return "vertices where feature curves meet at a small angle";
+    case Check::close_curves: return "feature curves closer to each other than the curve distance, away from corners";
     case Check::free_border: return "chains of edges with one triangle (a fault tip, or a leak between strata)";
   }
   return "";
@@ -100,6 +101,9 @@ std::string problem_text(const SurfaceComplex& c, Check check, const Problem& p)
     case Check::feature_corner:
       return "feature curves meet at " + num(p.value, 3) + " degrees at vertex " + vertex() + " (" +
              surface_list(c, p.surfaces) + ")" + at;
+    case Check::close_curves:
+      return "feature curves " + num(p.value) + " apart at edges " + edge_text(p.edges[0]) + " and " +
+             edge_text(p.edges[1]) + " (" + surface_list(c, p.surfaces) + ")" + at;
     case Check::free_border:
       return surface_name(c, p.surfaces[0]) + ": " + p.detail + " chain of " + std::to_string(p.edges.size()) +
              " edges, length " + num(p.value) + ", from vertex " + vertex() + at;

@@ -67,6 +67,21 @@ no_leftovers max.mesh
 run 1 geo-mesh --threads 1 --cell-size 2 --time-limit 1 "$TESTDATA/faulted.gtc" -o slow.mesh
 expect_in err "time limit of 1 s was reached"
 no_leftovers slow.mesh
+run 1 geo-mesh --threads 1 --time-limit protection=0.001 "$TESTDATA/faulted.gtc" -o protect.mesh
+expect_in err "meshing stopped during protection: it ran past its time limit of 0.001 s (--time-limit protection=0.001)"
+expect_in err "pairs of close curves (closest 2 apart"
+expect_in err "--edge-min-size"
+no_leftovers protect.mesh
+run 1 geo-mesh --threads 1 --cell-size 2 --max-memory 60M "$TESTDATA/faulted.gtc" -o memory.mesh
+expect_in err "memory use passed 0.06 GB (--max-memory)"
+no_leftovers memory.mesh
+run 2 geo-mesh --time-limit lloyd=3 "$TESTDATA/faulted.gtc" -o bad.mesh
+expect_in err "--time-limit lloyd: no such phase"
+run 2 geo-mesh --max-memory 4X "$TESTDATA/faulted.gtc" -o bad.mesh
+expect_in err "expected a size such as 4G"
+# The hard places of the faulted model: its thin layers' traces run 2 apart.
+run 0 geo-mesh --threads 1 --cell-size 12 --no-exude --no-improve "$TESTDATA/faulted.gtc" -o hard.mesh
+expect_in err "feature curves run 2 apart, closer than the curve size 8"
 # Ctrl-C: the process dies by the signal and leaves nothing.
 geo-mesh --threads 1 --cell-size 2 "$TESTDATA/faulted.gtc" -o interrupted.mesh 2>/dev/null &
 pid=$!

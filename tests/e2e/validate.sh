@@ -102,6 +102,12 @@ expect_in out "feature-corner         warning   1 problem"
 run 1 geo-validate --strict spike.obj
 expect_in out "feature-corner         error     1 problem"
 run 0 geo-validate --strict --corner-angle 1 spike.obj
+# Close curves: the faulted model's thin layers (2 thick) leave their traces 2 apart.
+run 0 geo-validate "$TESTDATA/faulted.gtc"
+expect_in out "close-curves           warning   19 problems"
+expect_in out "feature curves 2 apart at edges"
+run 0 geo-validate --curve-distance 1.5 "$TESTDATA/faulted.gtc"
+expect_in out "close-curves           warning   OK"
 
 # --- bad input -------------------------------------------------------------------------
 printf 'GEOTET-COMPLEX 1\nVERTICES 2\n0 0 0\n1 x 1\n' > bad.gtc

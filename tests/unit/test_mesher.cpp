@@ -409,6 +409,37 @@ TEST(MesherGuards, ExternalStopStopsTheMesher) {
   EXPECT_THROW(mesh_complex(split_cube(false), o), RejectedError);
 }
 
+// A stop names the phase and the budget that stopped it.
+TEST(MesherGuards, PhaseTimeAndMemoryBudgetsStopWithTheirPhase) {
+  const SurfaceComplex complex = split_cube(false);
+  auto stop_message = [&](const MeshOptions& o) {
+    try {
+      mesh_complex(complex, o);
+    } catch (const RejectedError& e) {
+      return e.formatted();
+    }
+    return std::string("not stopped");
+  };
+  MeshOptions o = quick_options(0.02);
+  o.phase_time_limits = {{"refinement", 0.05}};
+  std::string m = stop_message(o);
+  EXPECT_NE(m.find("stopped during refinement: it ran past its time limit of 0.05 s (--time-limit refinement=0.05)"),
+            std::string::npos) << m;
+  o = quick_options(0.02);
+  o.max_memory = 1;  // one byte: whatever phase is running stops
+  m = stop_message(o);
+  EXPECT_NE(m.find("memory use passed"), std::string::npos) << m;
+  EXPECT_NE(m.find("nothing was written"), std::string::npos) << m;
+  o = quick_options(0.02);
+  o.phase_time_limits = {{"odt", 3}};
+  EXPECT_THROW(mesh_complex(complex, o), Error);
+  o.phase_time_limits = {{"protection", -1}};
+  EXPECT_THROW(mesh_complex(complex, o), Error);
+  EXPECT_GT(memory_budget(-1), 0);
+  EXPECT_EQ(memory_budget(0), 0);
+  EXPECT_EQ(memory_budget(5e9), 5e9);
+}
+
 // "Run after run" means separate processes: within one process CGAL's sets of
 // handles, ordered by address, follow the heap's history. Each run is forked.
 TEST(MesherDeterminism, OneThreadGivesTheSameBytesRunAfterRun) {
@@ -600,12 +631,40 @@ TEST(MesherHardPlaces, SmallCornerIsReportedWithWhereProtectionShrinks) {
   SizingPlan plan;
   plan.edge_size = 0.5;
   plan.edge_min_size = 0.01;
-  const std::vector<std::string> messages = hard_places(spike, plan);
+  const HardPlaces places = hard_places(spike, plan);
+  const std::vector<std::string>& messages = places.messages;
   ASSERT_EQ(messages.size(), 1u);
   EXPECT_NE(messages[0].find("'spike'"), std::string::npos) << messages[0];
   EXPECT_NE(messages[0].find("meet at 1.72 degrees"), std::string::npos) << messages[0];
   // 0.5 / (2 sin(atan(0.03) / 2)) = 16.67
   EXPECT_NE(messages[0].find("within 16.67 of the corner"), std::string::npos) << messages[0];
   EXPECT_NE(messages[0].find("floor 0.01"), std::string::npos) << messages[0];
-  EXPECT_TRUE(hard_places(split_cube(false), plan).empty());
+  EXPECT_NE(places.protection_summary.find("1 feature corner under 5 degrees (smallest 1.72"), std::string::npos)
+      << places.protection_summary;
+  EXPECT_TRUE(hard_places(split_cube(false), plan).messages.empty());
+}
+
+TEST(MesherHardPlaces, CloseCurvesAreReportedWithTheSizeTheyForce) {
+  SurfaceComplex strip;  // 10 long, 0.2 wide, long borders in unit edges
+  ComplexBuilder b(strip);
+  b.begin_surface("strip", SurfaceKind::fault, "");
+  b.begin_part().sides = {1, 1};
+  for (int i = 0; i < 10; ++i) {
+    const double x = i;
+    const auto p = b.add_vertex({x, 0, 0}), q = b.add_vertex({x + 1, 0, 0}), r = b.add_vertex({x + 1, 0.2, 0}),
+               s = b.add_vertex({x, 0.2, 0});
+    b.add_triangle({p, q, r});
+    b.add_triangle({p, r, s});
+  }
+  SizingPlan plan;
+  plan.edge_size = 0.5;
+  plan.edge_min_size = 0.01;
+  const HardPlaces places = hard_places(strip, plan);
+  ASSERT_EQ(places.messages.size(), 1u);
+  EXPECT_NE(places.messages[0].find("run 0.2 apart, closer than the curve size 0.5"), std::string::npos)
+      << places.messages[0];
+  EXPECT_NE(places.messages[0].find("shrink to about 0.1"), std::string::npos) << places.messages[0];
+  EXPECT_DOUBLE_EQ(places.closest_curves, 0.2);
+  plan.edge_size = 0.15;  // finer than the gap: nothing to report
+  EXPECT_TRUE(hard_places(strip, plan).messages.empty());
 }

@@ -366,7 +366,7 @@ TEST(ValidateChecks, NearGapBetweenBorders) {
     return m;
   };
   const ValidationReport r = pair(1e-6).validate();  // tolerance 1e-4 of a diagonal of about 2.2
-  expect_only(r, {Check::near_gap});
+  expect_only(r, {Check::near_gap, Check::close_curves});  // the unwelded borders also run side by side
   ASSERT_EQ(count(r, Check::near_gap), 4u);  // two border vertices of each, within the tolerance of the other
   ASSERT_EQ(r.gaps.size(), 2u);
   EXPECT_EQ(r.gaps[0].a, 0u);
@@ -374,7 +374,9 @@ TEST(ValidateChecks, NearGapBetweenBorders) {
   EXPECT_NEAR(r.gaps[0].max_gap, 1e-6, 1e-12);
   EXPECT_FALSE(r.passed(false));
 
-  expect_only(pair(0.1).validate(), {});  // far apart
+  // 0.1 apart: no longer a gap, but two curves the mesher must keep apart.
+  expect_only(pair(0.1).validate(), {Check::close_curves});
+  expect_only(pair(0.6).validate(), {});  // far apart
   expect_only(pair(0.0).validate(), {});  // welded
   ValidateOptions wide;
   wide.gap_tolerance = 0.1;
@@ -438,6 +440,38 @@ TEST(ValidateChecks, SmallAngleFeatureCorner) {
   Model square;
   square.surface("s").square(0, 0, 0);
   EXPECT_EQ(count(square.validate(), Check::feature_corner), 0u);
+}
+
+// A strip 10 long and `width` wide, its long borders split into unit edges:
+// one closed border curve whose long sides run side by side.
+Model strip(double width) {
+  Model m;
+  auto& s = m.surface("strip");
+  for (int i = 0; i < 10; ++i) {
+    const double x = i;
+    s.tri({x, 0, 0}, {x + 1, 0, 0}, {x + 1, width, 0});
+    s.tri({x, 0, 0}, {x + 1, width, 0}, {x, width, 0});
+  }
+  return m;
+}
+
+TEST(ValidateChecks, CloseCurvesAwayFromCorners) {
+  const ValidationReport r = strip(0.2).validate();  // median edge about 1: limit 0.5
+  ASSERT_EQ(count(r, Check::close_curves), 1u) << "one pair of curves: the border with itself";
+  EXPECT_NEAR(r[Check::close_curves].problems[0].value, 0.2, 1e-12);
+  EXPECT_NEAR(r[Check::close_curves].problems[0].where[1], 0.1, 1e-12);
+  // The edges near the short sides are close only because the border turns there.
+  const Point& where = r[Check::close_curves].problems[0].where;
+  EXPECT_GT(where[0], 0.8);
+  EXPECT_LT(where[0], 9.2);
+  ValidateOptions tight;
+  tight.curve_distance = 0.1;
+  EXPECT_EQ(count(strip(0.2).validate(tight), Check::close_curves), 0u);
+  EXPECT_EQ(count(strip(3).validate(), Check::close_curves), 0u);
+  // Curves meeting at a right-angled corner are not close curves.
+  Model square;
+  square.surface("s").square(0, 0, 0);
+  EXPECT_EQ(count(square.validate(), Check::close_curves), 0u);
 }
 
 TEST(ValidateChecks, SitesCarrySourceLines) {

@@ -36,6 +36,21 @@ void parse_sizes(const std::vector<std::string>& texts, const std::string& optio
   }
 }
 
+// "4G", "512M", "800K", "1.5T" (powers of 1024); a plain number is megabytes; 0: none.
+double parse_memory(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const std::string unit(end);
+  double scale = 0;
+  if (unit.empty() || unit == "M" || unit == "m") scale = 1024.0 * 1024;
+  else if (unit == "K" || unit == "k") scale = 1024.0;
+  else if (unit == "G" || unit == "g") scale = 1024.0 * 1024 * 1024;
+  else if (unit == "T" || unit == "t") scale = 1024.0 * 1024 * 1024 * 1024;
+  if (text.empty() || end == text.c_str() || scale == 0 || !std::isfinite(v) || v < 0)
+    throw geotet::Error("--max-memory", "expected a size such as 4G, 512M or 0 (none), got '" + text + "'");
+  return v * scale;
+}
+
 std::string fixed(double v, int digits) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(digits) << v;
@@ -109,8 +124,14 @@ int main(int argc, char** argv) {
       ->default_val(o.threads);
   app.add_option("--max-vertices", o.max_vertices, "Stop (and write nothing) past this many vertices (0: no limit)")
       ->default_val(o.max_vertices);
-  app.add_option("--time-limit", o.time_limit, "Stop (and write nothing) after this many seconds (0: none)")
-      ->default_val(o.time_limit);
+  std::vector<std::string> time_limits;
+  repeatable(app.add_option("--time-limit", time_limits,
+                            "Stop (and write nothing) after SECONDS for the whole run, or PHASE=SECONDS for the "
+                            "protection or refinement phase (0: none; default: none, protection=300; repeatable)"));
+  std::string max_memory;
+  app.add_option("--max-memory", max_memory,
+                 "Stop (and write nothing) when memory use passes SIZE (4G, 512M; 0: none; default: three quarters of "
+                 "the machine's memory)");
   app.add_flag("--strict-sizes", o.strict_sizes, "Refuse sizes too coarse for a stratum's thickness instead of refining them");
 
   // A hard stop a while after --time-limit, in case CGAL does not return.
@@ -121,6 +142,10 @@ int main(int argc, char** argv) {
     parse_sizes(cell_sizes, "--cell-size", o.cell_size, o.stratum_cell_sizes);
     parse_sizes(facet_sizes, "--facet-size", o.facet_size, o.surface_facet_sizes);
     parse_sizes(facet_distances, "--facet-distance", o.facet_distance, o.surface_facet_distances);
+    std::optional<double> whole_run_limit;
+    parse_sizes(time_limits, "--time-limit", whole_run_limit, o.phase_time_limits);
+    o.time_limit = whole_run_limit.value_or(0);
+    if (!max_memory.empty()) o.max_memory = parse_memory(max_memory);
     o.edge_size = edge_size;
     o.edge_min_size = edge_min_size;
     if (paper) o.odt.enabled = o.lloyd.enabled = o.perturb.enabled = o.exude.enabled = true;

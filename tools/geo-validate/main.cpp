@@ -59,6 +59,12 @@ int main(int argc, char** argv) {
       ->type_name("DEGREES")
       ->check(CLI::Range(0.0, 180.0))
       ->default_val(options.corner_angle);
+  app.add_option("--curve-distance", options.curve_distance,
+                 "Close curves: feature curves that do not meet at a corner and come closer than this (0: half the "
+                 "median edge length)")
+      ->type_name("D")
+      ->check(CLI::NonNegativeNumber)
+      ->default_val(options.curve_distance);
   return tool.run(argc, argv, [&] {
     const geotet::SurfaceComplex complex = input.read(tool);
     const geotet::ValidationReport report = geotet::validate_complex(complex, options, tool.progress());

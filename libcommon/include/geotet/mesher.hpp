@@ -79,10 +79,22 @@ struct MeshOptions {
   int threads = 1;                       // 0: all cores; 1: sequential and deterministic
   std::size_t max_vertices = 10'000'000; // 0: no limit
   double time_limit = 0;                 // seconds for the whole run, 0: none
+  // Seconds for one of CGAL's phases (kBudgetedPhases), 0: none. CGAL 5.5's
+  // protection of feature curves takes seconds on the models we have measured
+  // and never returns on some (curves meeting at tiny angles), hence a default.
+  std::map<std::string, double> phase_time_limits{{"protection", 300}};
+  // Resident memory in bytes at which meshing stops; 0: none; negative: three
+  // quarters of the machine's physical memory.
+  double max_memory = -1;
   bool strict_sizes = false;             // refuse sizes that cannot resolve a stratum
   // Set from outside to stop the mesher (it then throws); may be null.
   std::atomic<bool>* stop = nullptr;
 };
+
+// The phases --time-limit PHASE=S applies to (the optimisers have their own limits).
+inline const std::vector<std::string> kBudgetedPhases{"protection", "refinement"};
+// The memory budget in bytes that `max_memory` stands for (0: none).
+double memory_budget(double max_memory);
 
 using MessageCallback = std::function<void(const std::string&)>;
 
@@ -167,7 +179,14 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
 // feature corners, near-tangent junctions and short feature edges), each with
 // its location, surfaces and the size it forces; geo-mesh warns with them.
 constexpr std::size_t kHardPlacesListed = 10;  // per kind; the rest are counted
-std::vector<std::string> hard_places(const SurfaceComplex& complex, const SizingPlan& plan);
+struct HardPlaces {
+  std::vector<std::string> messages;  // one per place
+  // The places that can keep CGAL's protection from finishing (small-angle
+  // corners, close curves), in a line for a stop message; empty when none.
+  std::string protection_summary;
+  double closest_curves = std::numeric_limits<double>::infinity();  // smallest gap of close curves
+};
+HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan);
 
 // Checks a complex can be meshed: every part labelled, ids in range.
 // Throws RejectedError naming the surface.

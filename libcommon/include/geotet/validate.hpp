@@ -35,6 +35,7 @@ enum class Check {
   short_feature_edge,    // the same on a feature curve (junction, free border, part border)
   near_tangent,          // two surfaces meeting at an edge at a dihedral angle below the limit
   feature_corner,        // two feature curves meeting at a vertex at an angle below the limit
+  close_curves,          // two feature curves (not meeting at a corner) closer than the curve distance
   free_border,           // a chain of edges used by one triangle only (fault tip or leak)
 };
 constexpr std::size_t kCheckCount = static_cast<std::size_t>(Check::free_border) + 1;
@@ -46,6 +47,7 @@ struct ValidateOptions {
   double short_edge_ratio = 1e-2;  // short edges: relative to the median edge length
   double tangent_angle = 5.0;      // near-tangent junctions: degrees
   double corner_angle = 5.0;       // small-angle feature corners: degrees
+  double curve_distance = 0;       // close feature curves: absolute; 0: half the median edge length
   // Problems kept per check (all are counted), so that a hopeless model cannot exhaust memory.
   std::size_t max_stored = 1'000'000;
   // Only the checks of edges, vertices and feature curves, without the

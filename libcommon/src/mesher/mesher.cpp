@@ -5,9 +5,13 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
+
+#include <unistd.h>
 
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
@@ -22,12 +26,30 @@ using detail::format_number;
 
 namespace {
 
-// Sets `stop` when the time budget is spent or the caller's flag is set.
+// Resident memory of this process, in bytes (0 where /proc is missing).
+double resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0;
+  return pages_resident * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+enum class StopReason { none, external, total_time, phase_time, memory };
+
+// Sets `stop` when the time budget of the run or of the current phase is
+// spent, memory use passes its budget, or the caller's flag is set. It learns
+// the phase from the progress reports (a fraction of 0 starts one).
 class Watchdog {
  public:
-  Watchdog(std::atomic<bool>& stop, double limit, std::atomic<bool>* external)
-      : stop_(stop), limit_(limit), external_(external), start_(std::chrono::steady_clock::now()) {
-    if (limit_ > 0 || external_) thread_ = std::thread([this] { watch(); });
+  Watchdog(std::atomic<bool>& stop, const MeshOptions& options)
+      : stop_(stop),
+        limit_(options.time_limit),
+        phase_limits_(options.phase_time_limits),
+        memory_limit_(memory_budget(options.max_memory)),
+        external_(options.stop),
+        start_(std::chrono::steady_clock::now()),
+        phase_start_(start_) {
+    thread_ = std::thread([this] { watch(); });
   }
   ~Watchdog() {
     {
@@ -35,34 +57,53 @@ class Watchdog {
       done_ = true;
     }
     wake_.notify_all();
-    if (thread_.joinable()) thread_.join();
+    thread_.join();
+  }
+  void begin_phase(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    phase_ = name;
+    phase_start_ = std::chrono::steady_clock::now();
   }
   double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
   double remaining() const { return limit_ > 0 ? limit_ - elapsed() : std::numeric_limits<double>::infinity(); }
-  bool timed_out() const { return timed_out_.load(); }
+  StopReason reason() const { return reason_.load(); }
+  double phase_limit(const std::string& phase) const {
+    const auto it = phase_limits_.find(phase);
+    return it != phase_limits_.end() ? it->second : 0;
+  }
+  double memory_limit() const { return memory_limit_; }
+  double peak_memory() const { return peak_memory_.load(); }
 
  private:
+  void stop(StopReason why) {
+    reason_.store(why);
+    stop_.store(true);
+  }
   void watch() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!done_) {
-      if (external_ && external_->load()) {
-        stop_.store(true);
-        return;
-      }
-      if (limit_ > 0 && remaining() <= 0) {
-        timed_out_.store(true);
-        stop_.store(true);
-        return;
-      }
+      const double memory = resident_bytes();
+      if (memory > peak_memory_.load()) peak_memory_.store(memory);
+      const double phase_limit = this->phase_limit(phase_);
+      if (external_ && external_->load()) return stop(StopReason::external);
+      if (limit_ > 0 && remaining() <= 0) return stop(StopReason::total_time);
+      if (phase_limit > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - phase_start_).count() >= phase_limit)
+        return stop(StopReason::phase_time);
+      if (memory_limit_ > 0 && memory > memory_limit_) return stop(StopReason::memory);
       wake_.wait_for(lock, std::chrono::milliseconds(100));
     }
   }
 
   std::atomic<bool>& stop_;
   double limit_;
+  std::map<std::string, double> phase_limits_;
+  double memory_limit_;
   std::atomic<bool>* external_;
-  std::chrono::steady_clock::time_point start_;
-  std::atomic<bool> timed_out_{false};
+  std::chrono::steady_clock::time_point start_, phase_start_;
+  std::string phase_;
+  std::atomic<StopReason> reason_{StopReason::none};
+  std::atomic<double> peak_memory_{0};
   std::mutex mutex_;
   std::condition_variable wake_;
   bool done_ = false;
@@ -79,31 +120,44 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
-std::vector<std::string> hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
-  ValidateOptions options;
-  options.topology_only = true;
-  options.max_stored = kHardPlacesListed;
-  const ValidationReport report = validate_complex(complex, options);
+double memory_budget(double max_memory) {
+  if (max_memory >= 0) return max_memory;
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? 0.75 * static_cast<double>(pages) * static_cast<double>(page) : 0;
+}
+
+HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
+  const std::vector<PatchSource> patches = patch_sources(complex);
   // The smallest curve size the plan asks for near a place (the edge size, or
-  // the facet sizes of the surfaces there).
+  // the facet sizes of the surfaces there); the largest anywhere.
   auto size_near = [&](const Problem& p) {
     if (plan.edge_size) return *plan.edge_size;
     double size = std::numeric_limits<double>::infinity();
-    const std::vector<PatchSource> patches = patch_sources(complex);
     for (std::size_t i = 0; i < patches.size(); ++i)
       if (std::find(p.surfaces.begin(), p.surfaces.end(), patches[i].surface) != p.surfaces.end())
         size = std::min(size, plan.patch_facet_size[i]);
     return size;
   };
+  double largest_size = plan.edge_size.value_or(0);
+  if (!plan.edge_size)
+    for (double size : plan.patch_facet_size) largest_size = std::max(largest_size, size);
+
+  ValidateOptions options;
+  options.topology_only = true;
+  options.curve_distance = largest_size;
+  const ValidationReport report = validate_complex(complex, options);
   auto surfaces = [&](const Problem& p) {
     std::string names;
     for (std::uint32_t s : p.surfaces) names += (names.empty() ? "'" : ", '") + complex.surfaces[s].name + "'";
     return names.empty() ? std::string("the model") : names;
   };
-  std::vector<std::string> messages;
-  for (const Check check : {Check::feature_corner, Check::near_tangent, Check::short_feature_edge}) {
-    const CheckResult& r = report[check];
-    for (const Problem& p : r.problems) {
+  HardPlaces places;
+  std::size_t corners = 0, close = 0;
+  const Problem* sharpest = nullptr;
+  const Problem* closest = nullptr;
+  for (const Check check : {Check::feature_corner, Check::close_curves, Check::near_tangent, Check::short_feature_edge}) {
+    std::size_t listed = 0, more = 0;
+    for (const Problem& p : report[check].problems) {
       const double size = size_near(p);
       std::string m = "hard place at " + format_point(p.where) + " (" + surfaces(p) + "): ";
       if (check == Check::feature_corner) {
@@ -114,6 +168,15 @@ std::vector<std::string> hard_places(const SurfaceComplex& complex, const Sizing
              " of the corner they are closer than the curve size " + format_number(size) +
              ", so protection shrinks to the floor " + format_number(plan.edge_min_size) +
              " there and slivers are likely (--edge-min-size sets the floor)";
+        ++corners;
+        if (!sharpest || p.value < sharpest->value) sharpest = &p;
+      } else if (check == Check::close_curves) {
+        if (p.value >= size) continue;  // the validator's distance is the largest size anywhere
+        m += "feature curves run " + format_number(p.value) + " apart, closer than the curve size " +
+             format_number(size) + ": protecting balls shrink to about " + format_number(p.value / 2) +
+             " along them, and the mesh is that fine there";
+        ++close;
+        if (!closest || p.value < closest->value) closest = &p;
       } else if (check == Check::near_tangent) {
         m += "surfaces meet at " + fixed(p.value, 2) +
              " degrees along a junction: no tetrahedron in that wedge can have a dihedral angle above it";
@@ -125,14 +188,69 @@ std::vector<std::string> hard_places(const SurfaceComplex& complex, const Sizing
         else
           m += ": protection shrinks to about its length there";
       }
-      messages.push_back(m);
+      if (listed++ < kHardPlacesListed)
+        places.messages.push_back(std::move(m));
+      else
+        ++more;
     }
-    if (r.count > r.problems.size())
-      messages.push_back(std::to_string(r.count - r.problems.size()) + " more " + to_string(check) +
-                         " places (geo-validate lists them all)");
+    // Problems past what the validator kept are counted, not seen: all but close curves are places.
+    if (check != Check::close_curves) more += report[check].count - report[check].problems.size();
+    if (more > 0)
+      places.messages.push_back(std::to_string(more) + " more " + to_string(check) +
+                                " places (geo-validate lists them all)");
   }
-  return messages;
+  if (closest) places.closest_curves = closest->value;
+  if (sharpest)
+    places.protection_summary += std::to_string(corners) + " feature corner" + (corners == 1 ? "" : "s") +
+                                 " under " + fixed(options.corner_angle, 0) + " degrees (smallest " + fixed(sharpest->value, 2) + " at " +
+                                 format_point(sharpest->where) + ")";
+  if (closest)
+    places.protection_summary += std::string(sharpest ? ", " : "") + std::to_string(close) + " pair" +
+                                 (close == 1 ? "" : "s") + " of close curves (closest " +
+                                 format_number(closest->value) + " apart at " + format_point(closest->where) + ")";
+  return places;
 }
+
+namespace {
+
+std::string gigabytes(double bytes) { return fixed(bytes / (1024.0 * 1024 * 1024), 2) + " GB"; }
+
+// Why a guard stopped CGAL, and what to change.
+std::string stop_explanation(const detail::MeshStopped& stopped, const Watchdog& watchdog, const MeshOptions& options,
+                             const SizingPlan& plan, const HardPlaces& places) {
+  std::string why;
+  const StopReason reason = stopped.max_vertices ? StopReason::none : watchdog.reason();
+  if (stopped.max_vertices)
+    why = "it reached --max-vertices " + std::to_string(options.max_vertices);
+  else if (reason == StopReason::external)
+    return "stopped on request";
+  else if (reason == StopReason::phase_time)
+    why = "it ran past its time limit of " + format_number(watchdog.phase_limit(stopped.phase)) + " s (--time-limit " +
+          stopped.phase + "=" + format_number(watchdog.phase_limit(stopped.phase)) + ")";
+  else if (reason == StopReason::memory)
+    why = "its memory use passed " + gigabytes(watchdog.memory_limit()) + " (--max-memory)";
+  else
+    why = "the time limit of " + fixed(options.time_limit, 0) + " s was reached (--time-limit)";
+  if (stopped.phase == "protection") {
+    // CGAL 5.5's protection shrinks balls where curves come close and may not finish there.
+    why += "; CGAL's protection of the feature curves shrinks its balls where curves meet at small angles or "
+           "run close together";
+    if (!places.protection_summary.empty()) why += ", as at the hard places above: " + places.protection_summary;
+    // A larger floor ends the shrinking at corners; above half the gap of two
+    // close curves their balls would overlap, so it stays below that.
+    const double floor = std::min(std::max(10 * plan.edge_min_size, 1e-3 * plan.diagonal), places.closest_curves / 2);
+    if (floor > 1.01 * plan.edge_min_size)
+      why += "; give a larger floor for the ball sizes, such as --edge-min-size " + format_number(floor) + " (now " +
+             format_number(plan.edge_min_size) + "), or trim the curves there";
+    else
+      why += "; trim or merge the curves there, or raise the limit";
+  } else {
+    why += "; ask for larger sizes (--cell-size, --facet-size), fewer optimisers, or raise the limit";
+  }
+  return why;
+}
+
+}  // namespace
 
 MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& options, const ProgressCallback& progress,
                         const MessageCallback& warn, const MessageCallback& note) {
@@ -145,9 +263,21 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   if (!(options.improvement.target_angle > 0 && options.improvement.target_angle < 70))
     throw Error("--improve-angle", "must be between 0 and 70 degrees (a regular tetrahedron has 70.5), such as 12");
   if (options.improvement.max_passes < 0) throw Error("--improve-passes", "must be 0 or more");
+  for (const auto& [phase, limit] : options.phase_time_limits) {
+    if (std::find(kBudgetedPhases.begin(), kBudgetedPhases.end(), phase) == kBudgetedPhases.end())
+      throw Error("--time-limit " + phase, "no such phase; the phases with a time limit are protection and "
+                                           "refinement (the optimisers have --odt-time and the like)");
+    if (!(limit >= 0)) throw Error("--time-limit " + phase, "must be 0 (none) or more seconds");
+  }
+  if (!(options.max_memory >= 0 || options.max_memory == -1) || std::isnan(options.max_memory))
+    throw Error("--max-memory", "must be 0 (none) or a size such as 4G");
 
   std::atomic<bool> stop{false};
-  Watchdog watchdog(stop, options.time_limit, options.stop);
+  Watchdog watchdog(stop, options);
+  const ProgressCallback tracked = [&](const ProgressEvent& event) {
+    if (event.fraction == 0.0) watchdog.begin_phase(event.phase);
+    if (progress) progress(event);
+  };
 
   MeshResult result;
   report(progress, "thickness", 0.0);
@@ -172,25 +302,18 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
          ", protecting-ball floor " + fixed(plan.edge_min_size, 5));
   }
 
-  for (const std::string& m : hard_places(complex, plan))
+  const HardPlaces places = hard_places(complex, plan);
+  for (const std::string& m : places.messages)
     if (warn) warn(m);
 
   const std::vector<PatchSource> patches = patch_sources(complex);
   const detail::CgalRun run{complex, patches, plan, options, index, stop,
-                            [&watchdog] { return watchdog.remaining(); }, progress, note};
+                            [&watchdog] { return watchdog.remaining(); }, tracked, note};
   try {
     detail::run_cgal_mesher(run, result);
   } catch (const detail::MeshStopped& stopped) {
-    std::string why;
-    if (stopped.max_vertices)
-      why = "reached --max-vertices " + std::to_string(options.max_vertices) +
-            "; ask for larger sizes or raise the limit";
-    else if (watchdog.timed_out() || (options.time_limit > 0 && watchdog.remaining() <= 0))
-      why = "the time limit of " + fixed(options.time_limit, 0) +
-            " s was reached; ask for larger sizes, fewer optimisers, or raise --time-limit";
-    else
-      why = "stopped on request";
-    throw RejectedError("", "meshing stopped during " + stopped.phase + ": " + why + "; nothing was written");
+    throw RejectedError("", "meshing stopped during " + stopped.phase + ": " +
+                                stop_explanation(stopped, watchdog, options, plan, places) + "; nothing was written");
   }
   if (result.mesh.tetrahedra.empty())
     throw RejectedError("", "CGAL produced no tetrahedra; check that the strata are closed (geo-validate) and the "
