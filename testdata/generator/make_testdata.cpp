@@ -101,17 +101,20 @@ struct Model {
   }
 };
 
-// A straight polyline from a to b with segments of at most about h; the end
-// points are exactly a and b.
-Polyline line(const Point& a, const Point& b, double h) {
-  const double len = norm(sub(b, a));
-  const int n = std::max(1, static_cast<int>(std::ceil(len / h - 1e-9)));
+// A straight polyline from a to b with n segments; the end points are exactly a and b.
+Polyline line_n(const Point& a, const Point& b, int n) {
   Polyline p;
   p.reserve(static_cast<std::size_t>(n) + 1);
   p.push_back(a);
   for (int i = 1; i < n; ++i) p.push_back(add(a, scale(sub(b, a), static_cast<double>(i) / n)));
   p.push_back(b);
   return p;
+}
+
+// The same with segments of at most about h.
+Polyline line(const Point& a, const Point& b, double h) {
+  const double len = norm(sub(b, a));
+  return line_n(a, b, std::max(1, static_cast<int>(std::ceil(len / h - 1e-9))));
 }
 
 // Straight pieces through the given points, joined into one polyline.
@@ -310,6 +313,12 @@ struct LayercakeVariant {
 double h1z(double x, double /*y*/) { return 20 + 0.05 * x; }
 double h2z(double /*x*/, double y) { return 40 - 0.03 * y; }
 
+// The volumes of lower (below h1), middle and upper (above h2) in the box.
+std::array<double, 3> layercake_volumes() {
+  return {80.0 * (20.0 * kX + 0.05 * kX * kX / 2), 20.0 * kX * kY - 0.05 * kY * kX * kX / 2 - 0.03 * kX * kY * kY / 2,
+          kX * (20.0 * kY + 0.03 * kY * kY / 2)};
+}
+
 // The vertex of a surface nearest (x, y) in plan, among those strictly inside the box's sides.
 Point interior_vertex_near(const SurfaceOut& s, double x, double y) {
   Point best{};
@@ -329,9 +338,10 @@ Model layercake(const std::string& name, const LayercakeVariant& var, double h) 
   m.name = name;
   m.broken = var.crossing || var.tjunction || var.hole || var.selfintersect || var.gap;
   if (var.with_h2) {
-    m.strata = {{1, "lower", {{50, 40, 10}}, 80.0 * (20.0 * kX + 0.05 * kX * kX / 2)},
-                {2, "middle", {{50, 40, 30}}, 20.0 * kX * kY - 0.05 * kY * kX * kX / 2 - 0.03 * kX * kY * kY / 2},
-                {3, "upper", {{50, 40, 50}}, kX * (20.0 * kY + 0.03 * kY * kY / 2)}};
+    const std::array<double, 3> v = layercake_volumes();
+    m.strata = {{1, "lower", {{50, 40, 10}}, v[0]},
+                {2, "middle", {{50, 40, 30}}, v[1]},
+                {3, "upper", {{50, 40, 50}}, v[2]}};
   } else {
     // The lens: a hexagonal bipyramid, radius 15, apexes 4 above and below.
     const double hexagon = 1.5 * std::sqrt(3.0) * 15.0 * 15.0;
@@ -768,6 +778,142 @@ Model faulted(double h) {
 }
 
 // ---------------------------------------------------------------------------
+// hardcorner: layercake's strata cut by two vertical faults that meet at 1 degree.
+// fault_a is the plane x = 50 across the box; fault_b branches off it along the
+// vertical line x = 50, y = 40 and runs to the north wall at 1 degree to it.
+
+constexpr double kFaultA = 50, kBranchY = 40;
+const double kTan1 = std::tan(M_PI / 180);
+
+double fault_b_x(double y) { return kFaultA + (y - kBranchY) * kTan1; }
+
+Model hardcorner(double h) {
+  Model m;
+  m.name = "hardcorner";
+  // The levels from the bottom up: bottom, h1, h2, top.
+  const std::array<std::function<double(double, double)>, 4> level{
+      [](double, double) { return 0.0; }, h1z, h2z, [](double, double) { return kZ; }};
+  auto P = [&](std::size_t k, double x, double y) { return Point{x, y, level[k](x, y)}; };
+  auto stratum = [](double x, double y, double z) { return z < h1z(x, y) ? 0 : z < h2z(x, y) ? 1 : 2; };
+  // Pieces in plan: 0 west of fault_a, 1 east of it outside the wedge, 2 the wedge.
+  auto piece = [](double x, double y) { return x < kFaultA ? 0 : y > kBranchY && x < fault_b_x(y) ? 2 : 1; };
+
+  // Strata: no throw, so each one's three pieces fill layercake's stratum.
+  const std::array<double, 3> volumes = layercake_volumes();
+  const std::array<std::string, 3> names{"lower", "middle", "upper"};
+  const double xw = fault_b_x(76) / 2 + kFaultA / 2;  // the middle of the wedge at y = 76
+  for (std::size_t s = 0; s < 3; ++s) {
+    auto mid = [&](double x, double y) { return 0.5 * (level[s](x, y) + level[s + 1](x, y)); };
+    m.strata.push_back({static_cast<int>(s) + 1, names[s],
+                        {{25, 40, mid(25, 40)}, {75, 40, mid(75, 40)}, {xw, 76, mid(xw, 76)}}, volumes[s]});
+  }
+
+  // Lines at each level: on the walls, split where the faults meet them, and the faults' traces.
+  const double xb = fault_b_x(kY);  // fault_b on the north wall
+  std::array<Polyline, 4> W, E, Sw, Se, Nw, Nm, Ne, As, An, Bt;
+  for (std::size_t k = 0; k < 4; ++k) {
+    W[k] = line(P(k, 0, 0), P(k, 0, kY), h), E[k] = line(P(k, kX, 0), P(k, kX, kY), h);
+    Sw[k] = line(P(k, 0, 0), P(k, kFaultA, 0), h), Se[k] = line(P(k, kFaultA, 0), P(k, kX, 0), h);
+    Nw[k] = line(P(k, 0, kY), P(k, kFaultA, kY), h), Nm[k] = line(P(k, kFaultA, kY), P(k, xb, kY), h);
+    Ne[k] = line(P(k, xb, kY), P(k, kX, kY), h);
+    As[k] = line(P(k, kFaultA, 0), P(k, kFaultA, kBranchY), h);
+    An[k] = line(P(k, kFaultA, kBranchY), P(k, kFaultA, kY), h);
+    // fault_b's trace with the vertices at the same y as fault_a's.
+    Bt[k] = line_n(P(k, kFaultA, kBranchY), P(k, xb, kY), static_cast<int>(An[k].size()) - 1);
+  }
+  auto vertical = [&](double x, double y) { return chain({P(0, x, y), P(1, x, y), P(2, x, y), P(3, x, y)}, h); };
+  auto with_levels = [](std::vector<Polyline> c, std::initializer_list<const std::array<Polyline, 4>*> lines) {
+    for (const auto* l : lines) c.insert(c.end(), l->begin(), l->end());
+    return c;
+  };
+  const int lower = 1, middle = 2, upper = 3;
+
+  // bottom, h1, h2, top: three parts each (west, east, wedge).
+  const std::array<const char*, 4> level_name{"bottom", "h1", "h2", "top"};
+  const std::array<SidePair, 4> level_sides{SidePair{0, lower}, {middle, lower}, {upper, middle}, {0, upper}};
+  for (std::size_t k = 0; k < 4; ++k) {
+    SurfaceOut s = make_surface(level_name[k], k == 1 || k == 2 ? SurfaceKind::horizon : SurfaceKind::boundary,
+                                {level_sides[k], level_sides[k], level_sides[k]});
+    Patch p;
+    p.iu = 0, p.iv = 1, p.u0 = 0, p.u1 = kX, p.v0 = 0, p.v1 = kY;
+    p.lift = lift_xy(level[k]);
+    p.constraints = {W[k], E[k], Sw[k], Se[k], Nw[k], Nm[k], Ne[k], As[k], An[k], Bt[k]};
+    p.part = piece;
+    p.normal = {0, 0, k == 0 ? -1.0 : 1.0};
+    mesh_patch(p, h, s);
+    m.surfaces.push_back(std::move(s));
+  }
+
+  // A vertical plane parameterised by (u, v) = (x or y, z): part 3 * which(point) + stratum
+  // for `pieces` values of which(), front `outside` (-1: the stratum on both sides).
+  auto vertical_surface = [&](const std::string& sname, SurfaceKind kind, Patch p, int pieces, int outside,
+                              std::function<int(const Point&)> which) {
+    std::vector<SidePair> parts;
+    for (int pc = 0; pc < pieces; ++pc)
+      for (int st = 1; st <= 3; ++st) parts.push_back({outside < 0 ? st : outside, st});
+    SurfaceOut s = make_surface(sname, kind, parts);
+    p.v0 = 0, p.v1 = kZ;
+    p.part = [lift = p.lift, which, stratum](double u, double v) {
+      const Point q = lift(u, v);
+      return 3 * which(q) + stratum(q[0], q[1], q[2]);
+    };
+    mesh_patch(p, h, s);
+    m.surfaces.push_back(std::move(s));
+  };
+  auto wall = [&](const std::string& wname, bool along_x, double at, Point normal, int pieces,
+                  std::vector<Polyline> c) {
+    Patch p;
+    if (along_x)  // y = at, parameterised by (x, z)
+      p.iu = 0, p.iv = 2, p.u0 = 0, p.u1 = kX, p.lift = lift_xz(at);
+    else  // x = at, parameterised by (y, z)
+      p.iu = 1, p.iv = 2, p.u0 = 0, p.u1 = kY, p.lift = lift_yz(at);
+    p.normal = normal;
+    p.constraints = std::move(c);
+    vertical_surface(wname, SurfaceKind::boundary, p, pieces, 0,
+                     [piece, pieces](const Point& q) { return pieces == 1 ? 0 : piece(q[0], q[1]); });
+  };
+  wall("west", false, 0, {-1, 0, 0}, 1, with_levels({vertical(0, 0), vertical(0, kY)}, {&W}));
+  wall("east", false, kX, {1, 0, 0}, 1, with_levels({vertical(kX, 0), vertical(kX, kY)}, {&E}));
+  // The south wall: west and east of fault_a (parts 0-2, 3-5); the north wall also the wedge (6-8).
+  wall("south", true, 0, {0, -1, 0}, 2,
+       with_levels({vertical(0, 0), vertical(kFaultA, 0), vertical(kX, 0)}, {&Sw, &Se}));
+  wall("north", true, kY, {0, 1, 0}, 3,
+       with_levels({vertical(0, kY), vertical(kFaultA, kY), vertical(xb, kY), vertical(kX, kY)}, {&Nw, &Nm, &Ne}));
+
+  // The faults, parameterised by (y, z), normals towards +x; the same stratum on both sides.
+  // fault_a: parts 0-2 south of the branch line (east piece in front), 3-5 north of it (the wedge in front).
+  const Polyline branch = vertical(kFaultA, kBranchY);
+  {
+    Patch p;
+    p.iu = 1, p.iv = 2, p.u0 = 0, p.u1 = kY, p.lift = lift_yz(kFaultA), p.normal = {1, 0, 0};
+    p.constraints = with_levels({vertical(kFaultA, 0), branch, vertical(kFaultA, kY)}, {&As, &An});
+    vertical_surface("fault_a", SurfaceKind::fault, p, 2, -1, [](const Point& q) { return q[1] < kBranchY ? 0 : 1; });
+  }
+  {
+    Patch p;
+    p.iu = 1, p.iv = 2, p.u0 = kBranchY, p.u1 = kY, p.normal = {1, 0, 0};
+    p.lift = [](double u, double v) { return Point{fault_b_x(u), u, v}; };
+    p.constraints = with_levels({branch, vertical(xb, kY)}, {&Bt});
+    vertical_surface("fault_b", SurfaceKind::fault, p, 1, -1, [](const Point&) { return 0; });
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------------------
+// faulted_utm: faulted, every point moved by a UTM-size offset.
+
+Model translated(Model m, std::string name, const Point& offset) {
+  m.name = std::move(name);
+  for (Stratum& st : m.strata)
+    for (Point& p : st.seeds) p = add(p, offset);
+  for (SurfaceOut& s : m.surfaces)
+    for (PartOut& part : s.parts)
+      for (Tri& t : part.tris)
+        for (Point& p : t) p = add(p, offset);
+  return m;
+}
+
+// ---------------------------------------------------------------------------
 // Output.
 
 std::string format_number(double v) {
@@ -844,6 +990,8 @@ int main(int argc, char** argv) {
     write_model(layercake("layercake", {}, h), dir);
     write_model(faulted(h), dir);
     write_model(lens(h), dir);
+    write_model(hardcorner(h), dir);
+    write_model(translated(faulted(h), "faulted_utm", {1612345.5, 7812345.25, 350}), dir);
     LayercakeVariant v;
     v.crossing = true;
     write_model(layercake("broken_crossing", v, h), dir);

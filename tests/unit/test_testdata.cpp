@@ -37,10 +37,14 @@ using geotet::Triangle;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P3 = K::Point_3;
 
-const std::vector<std::string> kValid{"layercake", "faulted", "lens"};
+const std::vector<std::string> kValid{"layercake", "faulted", "lens", "hardcorner", "faulted_utm"};
 const std::vector<std::string> kBroken{"broken_crossing", "broken_tjunction", "broken_hole", "broken_selfintersect",
                                        "broken_gap"};
 constexpr double kBoxVolume = 100.0 * 80.0 * 60.0;
+// faulted_utm is faulted with every point moved by this offset.
+const Point kUtmOffset{1612345.5, 7812345.25, 350};
+bool is_faulted(const std::string& name) { return name == "faulted" || name == "faulted_utm"; }
+double z_offset(const std::string& name) { return name == "faulted_utm" ? kUtmOffset[2] : 0.0; }
 
 fs::path testdata_dir() { return fs::path(GEOTET_SOURCE_DIR) / "testdata"; }
 
@@ -129,9 +133,13 @@ Point cross(const Point& a, const Point& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
-// Divergence theorem: the volume enclosed by outward triangles.
+// Divergence theorem: the volume enclosed by outward triangles (about the
+// middle of the model's bounding box, for precision far from the origin).
 double enclosed_volume(const SurfaceComplex& c, const std::vector<Triangle>& tris) {
-  const Point o{50, 40, 30};
+  Point lo = c.vertices.at(0), hi = lo;
+  for (const Point& p : c.vertices)
+    for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const Point o{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
   double v = 0;
   for (const Triangle& t : tris) {
     const Point a = minus(c.vertices[t[0]], o), b = minus(c.vertices[t[1]], o), d = minus(c.vertices[t[2]], o);
@@ -357,15 +365,15 @@ TEST(TestdataValid, Sealed) {
   for (const std::string& name : kValid) {
     SCOPED_TRACE(name);
     const SurfaceComplex& c = model(name);
-    // No free border anywhere, except the fault's tip line in `faulted`.
+    // No free border anywhere, except the fault's tip line in `faulted` (and faulted_utm).
     const std::vector<Edge> free_edges = all_free_edges(c);
-    if (name == "faulted") {
+    if (is_faulted(name)) {
       const auto fault = vertices_of(surface(c, "fault"));
       EXPECT_GE(free_edges.size(), 2u);
       for (const Edge& e : free_edges) {
         EXPECT_TRUE(fault.count(e.first) && fault.count(e.second));
-        EXPECT_EQ(c.vertices[e.first][2], 50.0);
-        EXPECT_EQ(c.vertices[e.second][2], 50.0);
+        EXPECT_EQ(c.vertices[e.first][2], 50.0 + z_offset(name));
+        EXPECT_EQ(c.vertices[e.second][2], 50.0 + z_offset(name));
       }
       // They make one line from the south wall (y = 0) to the north wall (y = 80).
       double length = 0;
@@ -432,9 +440,12 @@ TEST(TestdataValid, SeedsLieInsideTheirStratum) {
       ++pieces[stratum];
     }
     for (const auto& sd : c.subdomains) check(sd.name, *sd.seed);
-    if (name == "faulted") {
+    if (is_faulted(name)) {
       // The fault cuts every stratum below its tip in two.
       EXPECT_EQ(pieces, (std::map<std::string, int>{{"L1", 2}, {"thin1", 2}, {"L2", 2}, {"thin2", 2}, {"L3", 1}}));
+    } else if (name == "hardcorner") {
+      // West of fault_a, east of it, and the wedge between the faults.
+      EXPECT_EQ(pieces, (std::map<std::string, int>{{"lower", 3}, {"middle", 3}, {"upper", 3}}));
     } else {
       for (const auto& [stratum, n] : pieces) EXPECT_EQ(n, 1) << stratum;
     }
@@ -463,6 +474,17 @@ TEST(TestdataValid, ModelsHaveTheDescribedSurfaces) {
                                             {"north", 9}}));
   EXPECT_EQ(parts(model("lens")),
             (Parts{{"h1", 1}, {"lens", 1}, {"bottom", 1}, {"top", 1}, {"west", 2}, {"east", 2}, {"south", 2}, {"north", 2}}));
+  EXPECT_EQ(parts(model("hardcorner")), (Parts{{"h1", 3},
+                                               {"h2", 3},
+                                               {"bottom", 3},
+                                               {"top", 3},
+                                               {"west", 3},
+                                               {"east", 3},
+                                               {"south", 6},
+                                               {"north", 9},
+                                               {"fault_a", 6},
+                                               {"fault_b", 3}}));
+  EXPECT_EQ(parts(model("faulted_utm")), parts(model("faulted")));
   // The lens is a closed surface apart from every other one.
   const SurfaceComplex& c = model("lens");
   const auto lens = vertices_of(surface(c, "lens"));
@@ -471,6 +493,59 @@ TEST(TestdataValid, ModelsHaveTheDescribedSurfaces) {
     for (std::uint32_t v : vertices_of(s)) EXPECT_FALSE(lens.count(v)) << s.name;
   }
   EXPECT_TRUE(CGAL::is_closed(surface_mesh(c, surface(c, "lens"))));
+}
+
+TEST(TestdataValid, HardcornerFaultsMeetAtOneDegree) {
+  const SurfaceComplex& c = model("hardcorner");
+  const geotet::Surface &a = surface(c, "fault_a"), &b = surface(c, "fault_b");
+  // They share the branch line x = 50, y = 40 and nothing else.
+  std::set<std::uint32_t> shared;
+  const auto va = vertices_of(a);
+  for (std::uint32_t v : vertices_of(b))
+    if (va.count(v)) shared.insert(v);
+  EXPECT_GE(shared.size(), 4u);
+  for (std::uint32_t v : shared) {
+    EXPECT_EQ(c.vertices[v][0], 50.0);
+    EXPECT_EQ(c.vertices[v][1], 40.0);
+  }
+  // Both planar and vertical, 1 degree apart; the wedge is 40 tan(1 degree) wide at the north wall.
+  auto unit_normal = [&](const Triangle& t) {
+    const Point n = cross(minus(c.vertices[t[1]], c.vertices[t[0]]), minus(c.vertices[t[2]], c.vertices[t[0]]));
+    const double l = std::sqrt(dot(n, n));
+    return Point{n[0] / l, n[1] / l, n[2] / l};
+  };
+  const double cosine = dot(unit_normal(triangles_of(a).at(0)), unit_normal(triangles_of(b).at(0)));
+  const double angle = std::acos(std::clamp(cosine, -1.0, 1.0));
+  EXPECT_NEAR(angle * 180 / M_PI, 1.0, 1e-6);
+  for (const geotet::Surface* s : {&a, &b})
+    for (const Triangle& t : triangles_of(*s)) EXPECT_NEAR(std::abs(unit_normal(t)[2]), 0.0, 1e-9) << s->name;
+  for (std::uint32_t v : vertices_of(b)) {
+    const Point& p = c.vertices[v];
+    EXPECT_GE(p[1], 40.0);
+    EXPECT_NEAR(p[0], 50 + (p[1] - 40) * std::tan(M_PI / 180), 1e-12);
+  }
+}
+
+TEST(TestdataValid, FaultedUtmIsFaultedMoved) {
+  const SurfaceComplex &f = model("faulted"), &u = model("faulted_utm");
+  ASSERT_EQ(u.vertices.size(), f.vertices.size());
+  for (std::size_t i = 0; i < f.vertices.size(); ++i)
+    for (std::size_t k = 0; k < 3; ++k) ASSERT_EQ(u.vertices[i][k], f.vertices[i][k] + kUtmOffset[k]) << "vertex " << i;
+  ASSERT_EQ(u.surfaces.size(), f.surfaces.size());
+  for (std::size_t s = 0; s < f.surfaces.size(); ++s) {
+    EXPECT_EQ(u.surfaces[s].name, f.surfaces[s].name);
+    ASSERT_EQ(u.surfaces[s].parts.size(), f.surfaces[s].parts.size());
+    for (std::size_t p = 0; p < f.surfaces[s].parts.size(); ++p) {
+      EXPECT_EQ(u.surfaces[s].parts[p].sides.front, f.surfaces[s].parts[p].sides.front);
+      EXPECT_EQ(u.surfaces[s].parts[p].sides.back, f.surfaces[s].parts[p].sides.back);
+      EXPECT_EQ(u.surfaces[s].parts[p].triangles, f.surfaces[s].parts[p].triangles) << f.surfaces[s].name;
+    }
+  }
+  EXPECT_EQ(read_table("faulted_utm.volumes"), read_table("faulted.volumes"));
+  auto seeds = read_table("faulted.seeds");
+  for (auto& [name, v] : seeds)
+    for (std::size_t k = 0; k < 3; ++k) v.at(k) += kUtmOffset[k];
+  EXPECT_EQ(read_table("faulted_utm.seeds"), seeds);
 }
 
 // ---------------------------------------------------------------------------
