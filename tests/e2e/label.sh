@@ -1,7 +1,7 @@
 # geo-label on the project's models: seeds, reports, leaks, pipes.
 source "$(dirname "$0")/lib.sh"
 
-for model in layercake faulted lens; do
+for model in layercake faulted lens hardcorner faulted_utm; do
   run 0 geo-label "$TESTDATA/$model.gtc" --seeds "$TESTDATA/$model.seeds" -o "$model.gtc"
   # Every stratum's reported volume equals the analytic one.
   while read -r name volume; do

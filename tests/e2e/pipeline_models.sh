@@ -12,9 +12,9 @@
 source "$(dirname "$0")/lib.sh"
 command -v geo-mesh >/dev/null || skip "geo-mesh is not built"
 
-for model in layercake faulted lens; do
+for model in layercake faulted lens hardcorner faulted_utm; do
   case $model in
-    faulted) sizes="--cell-size 12" ;;
+    faulted | faulted_utm) sizes="--cell-size 12" ;;
     *) sizes="--cell-size 10" ;;
   esac
   pipeline "$model" "$TESTDATA/$model.gtc" "$TESTDATA/$model.seeds" $sizes

@@ -11,7 +11,7 @@ json_get() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(
 expect_eq() { [ "$1" = "$2" ] || fail "expected '$2', got '$1' ($3)"; }
 
 # --- valid models ---------------------------------------------------------------
-for model in layercake faulted lens; do
+for model in layercake faulted lens hardcorner faulted_utm; do
   run 0 geo-validate "$TESTDATA/$model.gtc"
   expect_in out "result: VALID surface complex"
   expect_not_in out "INVALID"

@@ -215,7 +215,8 @@ TEST_P(LabelTestdata, SeedsReproduceTheReferencePairsAndVolumes) {
   EXPECT_EQ(checked, r.subdomains.size());
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, LabelTestdata, ::testing::Values("layercake", "faulted", "lens"));
+INSTANTIATE_TEST_SUITE_P(Models, LabelTestdata,
+                         ::testing::Values("layercake", "faulted", "lens", "hardcorner", "faulted_utm"));
 
 TEST(LabelTestdataBroken, HoleIsRejectedAsALeak) {
   const std::string base = std::string(GEOTET_SOURCE_DIR) + "/testdata/broken_hole";

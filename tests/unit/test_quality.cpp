@@ -642,7 +642,7 @@ TEST(QualityFidelity, EnclosedVolumeSignOnACube) {
 TEST(QualityFidelity, TestdataModelsEncloseTheirClosedFormVolumes) {
   // testdata/NAME.volumes: "stratum volume" lines computed from each model's parameters.
   int checked = 0;
-  for (const char* name : {"layercake", "faulted", "lens"}) {
+  for (const char* name : {"layercake", "faulted", "lens", "hardcorner", "faulted_utm"}) {
     const std::string base = std::string(GEOTET_SOURCE_DIR) + "/testdata/" + name;
     std::ifstream volumes(base + ".volumes");
     if (!volumes) continue;
