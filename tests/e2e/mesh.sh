@@ -79,6 +79,16 @@ run 2 geo-mesh --time-limit lloyd=3 "$TESTDATA/faulted.gtc" -o bad.mesh
 expect_in err "--time-limit lloyd: no such phase"
 run 2 geo-mesh --max-memory 4X "$TESTDATA/faulted.gtc" -o bad.mesh
 expect_in err "expected a size such as 4G"
+# Two faults at 1 degree (testdata/hardcorner): defaults finish, the 1-degree places are reported
+# before meshing and the slivers left are attributed to them; a protection stop names the corner.
+run 0 geo-mesh "$TESTDATA/hardcorner.gtc" -o hardcorner.mesh
+expect_in err "feature curves meet at 1.00 degrees"
+expect_in err "surfaces meet at 1.00 degrees along a junction"
+expect_in err "of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles"
+[ -s hardcorner.mesh ] || fail "no hardcorner.mesh"
+run 1 geo-mesh --time-limit protection=0.001 "$TESTDATA/hardcorner.gtc" -o hardcorner-stopped.mesh
+expect_in err "4 feature corners under 5 degrees (smallest 1.00 at (50, 40,"
+no_leftovers hardcorner-stopped.mesh
 # The hard places of the faulted model: its thin layers' traces run 2 apart.
 run 0 geo-mesh --threads 1 --cell-size 12 --no-exude --no-improve "$TESTDATA/faulted.gtc" -o hard.mesh
 expect_in err "feature curves run 2 apart, closer than the curve size 8"

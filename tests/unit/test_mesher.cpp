@@ -115,6 +115,7 @@ struct MeshCheck {
   std::size_t centroid_mismatches = 0;
   std::size_t far_mismatches = 0;  // of those, centroids farther than the facet distance from any surface
   std::size_t triangle_surface_mismatches = 0;
+  std::size_t triangle_mismatches_at_hard_places = 0;  // of those, where the input's angles bound the mesh
   double worst_volume_error = 0;  // relative
   std::string worst_stratum;
   double max_distance = 0;        // of boundary vertices, relative to the diagonal
@@ -150,7 +151,11 @@ std::size_t conformity_faults(const TetMesh& mesh) {
 // crease, such as the lens's ridges, or a sliver straddles a plane): its
 // centroid must then lie within `near` (the largest facet distance) of an
 // input surface, and such tetrahedra must be rare.
-MeshCheck check_mesh(const SurfaceComplex& complex, const TetMesh& mesh, const std::string& label, double near = 0) {
+// Where the input's angles bound the mesh (`explained`: a 1-degree wedge
+// thinner than the size), triangles of one surface may lie nearer the other
+// one; those are counted apart and not held against the 1 percent rule.
+MeshCheck check_mesh(const SurfaceComplex& complex, const TetMesh& mesh, const std::string& label, double near = 0,
+                     const HardPlaces* explained = nullptr) {
   MeshCheck r;
   r.tetrahedra = mesh.tetrahedra.size();
   EXPECT_GT(mesh.tetrahedra.size(), 0u) << label;
@@ -191,8 +196,12 @@ MeshCheck check_mesh(const SurfaceComplex& complex, const TetMesh& mesh, const s
     const Triangle& t = mesh.triangles[i];
     const Point centroid = (1.0 / 3) * (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]);
     const SurfaceIndex::Hit near = index.closest(centroid);
-    if (static_cast<int>(index.triangles()[near.triangle].surface) + 1 != mesh.triangle_refs[i])
-      ++r.triangle_surface_mismatches;
+    if (static_cast<int>(index.triangles()[near.triangle].surface) + 1 != mesh.triangle_refs[i]) {
+      if (explained && explained->bounds_angles_at(centroid))
+        ++r.triangle_mismatches_at_hard_places;
+      else
+        ++r.triangle_surface_mismatches;
+    }
   }
   // A triangle whose centroid is nearest another surface can only be at a junction.
   EXPECT_LE(r.triangle_surface_mismatches, mesh.triangles.size() / 100 + 1) << label;
@@ -488,6 +497,44 @@ TEST(MesherTestdata, FaultedInParallel) {
   MeshOptions o = quick_options(12);
   o.threads = 2;
   mesh_testdata("faulted", o, "faulted, cell size 12, 2 threads");
+}
+
+// The faulted model moved to UTM-size coordinates (not by a round offset).
+TEST(MesherTestdata, FaultedAtUtmCoordinates) {
+  mesh_testdata("faulted_utm", quick_options(12), "faulted_utm, cell size 12");
+}
+
+// Every option at its default, as a user runs it.
+TEST(MesherTestdata, FaultedWithDefaults) { mesh_testdata("faulted", MeshOptions{}, "faulted, defaults"); }
+
+// Two faults meeting at 1 degree (testdata/hardcorner): the default budget
+// suffices, every stratum keeps its volume, the hard places are reported
+// before meshing, and every tetrahedron left under 5 degrees is where those
+// places bound the angles (no tetrahedron in a 1-degree wedge can do better).
+TEST(MesherTestdata, HardCornerFinishesAndExplainsItsSlivers) {
+  const std::string path = testdata("hardcorner.gtc");
+  if (!exists(path)) GTEST_SKIP() << path << " is absent";
+  const SurfaceComplex complex = read_testdata("hardcorner");
+  std::vector<std::string> warnings;
+  const MeshResult result = mesh_complex(complex, MeshOptions{}, {}, [&](const std::string& m) { warnings.push_back(m); });
+  const HardPlaces places = hard_places(complex, result.sizing);
+  const MeshCheck check =
+      check_mesh(complex, result.mesh, "hardcorner, defaults", largest_facet_distance(result), &places);
+  print("hardcorner, defaults", result, check);
+  // The wedge is thinner than the facet distance for most of its length: the
+  // mesh's fault triangles there cannot tell the two faults apart (measured:
+  // 298 of 6625 triangles nearer the other fault, all in the wedge).
+  std::cout << "[ mesh     ] hardcorner: " << check.triangle_mismatches_at_hard_places
+            << " triangles nearer another surface where the 1-degree places bound the mesh\n";
+  std::size_t corners = 0, tangent = 0;
+  for (const std::string& w : warnings) {
+    corners += w.find("feature curves meet at 1.00 degrees") != std::string::npos;
+    tangent += w.find("surfaces meet at 1.00 degrees") != std::string::npos;
+  }
+  EXPECT_EQ(corners, 4u) << "the branch line meets bottom, h1, h2 and top";
+  EXPECT_GT(tangent, 0u);
+  EXPECT_EQ(result.fidelity.strata.size(), 3u);
+  EXPECT_EQ(result.below_5_at_hard_places, result.below_5_degrees) << "slivers away from the hard places";
 }
 
 TEST(MesherRealData, RingModelA1) {

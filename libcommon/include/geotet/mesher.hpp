@@ -185,6 +185,15 @@ struct HardPlaces {
   // corners, close curves), in a line for a stop message; empty when none.
   std::string protection_summary;
   double closest_curves = std::numeric_limits<double>::infinity();  // smallest gap of close curves
+  // Where the input's own angles bound the tetrahedra (small-angle corners,
+  // near-tangent junctions): a centre and the distance within which the two
+  // curves or surfaces are closer than the size there.
+  struct Zone {
+    Point centre;
+    double radius;
+  };
+  std::vector<Zone> angle_bound;
+  bool bounds_angles_at(const Point& p) const;
 };
 HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan);
 
@@ -214,6 +223,7 @@ struct MeshResult {
   FidelityReport fidelity;             // volumes per stratum against the input, distances
   double min_dihedral = 0, max_dihedral = 0;  // degrees
   std::size_t below_5_degrees = 0, below_10_degrees = 0;  // tetrahedra with a smaller dihedral angle
+  std::size_t below_5_at_hard_places = 0;  // of those under 5, centroids where the input's angles bound them
   double seconds = 0;
 };
 

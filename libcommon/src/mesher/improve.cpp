@@ -1,5 +1,6 @@
 // Sliver removal: edge removal and 2-3 flips inside a stratum, then vertex
-// smoothing within each vertex's freedom (improve.hpp says what is kept).
+// smoothing within each vertex's freedom, then edge contraction of a vertex
+// inside a stratum (improve.hpp says what is kept).
 #include "geotet/improve.hpp"
 
 #include <algorithm>
@@ -73,6 +74,7 @@ class Improver {
     tets_ = mesh.tetrahedra;
     refs_ = mesh.tetrahedron_refs;
     alive_.assign(tets_.size(), 1);
+    removed_.assign(points_.size(), 0);
     incident_.resize(points_.size());
     for (std::uint32_t t = 0; t < tets_.size(); ++t)
       for (std::uint32_t v : tets_[t]) incident_[v].push_back(t);
@@ -104,8 +106,13 @@ class Improver {
           continue;
         }
         const Tetrahedron tet = tets_[t];
+        bool moved = false;
         for (std::uint32_t v : tet)
-          if (smooth(v)) ++report.vertex_moves, ++changes;
+          if (smooth(v)) ++report.vertex_moves, ++changes, moved = true;
+        // Two free vertices can hold each other in a sliver that no move of
+        // one alone improves: contract an edge of it instead.
+        if (!moved && alive_[t] && quality(t) < options_.target_angle && try_contractions(t))
+          ++report.edge_contractions, ++changes;
       }
       if (changes == 0) break;
     }
@@ -448,12 +455,71 @@ class Improver {
     return true;
   }
 
+  bool try_contractions(std::uint32_t t) {
+    const Tetrahedron k = tets_[t];
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        if (i != j && contract(k[i], k[j])) return true;
+    return false;
+  }
+
+  // Contracts edge ab into b, a being free (inside one stratum): the star of
+  // a becomes the cone from b over its faces that do not contain b. Where
+  // every tetrahedron of that cone is positively oriented, b sees the whole
+  // boundary of a's star and the cone fills it exactly: no surface, curve or
+  // label changes, and no volume moves. Taken when the cone's worst angle is
+  // better than the star's.
+  bool contract(std::uint32_t a, std::uint32_t b) {
+    if (freedom_[a] != Freedom::free || removed_[a]) return false;
+    double before = 180, after = 180;
+    std::vector<Tetrahedron> cone;
+    bool touches_b = false;
+    for (std::uint32_t u : incident_[a]) {
+      before = std::min(before, quality(u));
+      Tetrahedron k = tets_[u];
+      if (std::find(k.begin(), k.end(), b) != k.end()) {
+        touches_b = true;
+        continue;
+      }
+      std::replace(k.begin(), k.end(), a, b);
+      const double q = min_dihedral_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
+      after = std::min(after, q);
+      if (after <= 0) return false;
+      cone.push_back(k);
+    }
+    if (!touches_b || !(after > before + kMinGain)) return false;
+    const int ref = refs_[incident_[a].front()];
+    const std::vector<std::uint32_t> star = incident_[a];
+    for (std::uint32_t u : star) remove_tet(u);
+    for (const Tetrahedron& k : cone) add_tet(k, ref);
+    removed_[a] = 1;
+    return true;
+  }
+
+  // The mesh without the contracted vertices (and with its indices renumbered).
   void write_back() {
-    mesh_.vertices = points_;
+    std::vector<std::uint32_t> renumber(points_.size());
+    mesh_.vertices.clear();
+    std::vector<int> vertex_refs;
+    for (std::uint32_t v = 0; v < points_.size(); ++v) {
+      renumber[v] = static_cast<std::uint32_t>(mesh_.vertices.size());
+      if (removed_[v]) continue;
+      mesh_.vertices.push_back(points_[v]);
+      if (v < mesh_.vertex_refs.size()) vertex_refs.push_back(mesh_.vertex_refs[v]);
+    }
+    if (!mesh_.vertex_refs.empty()) mesh_.vertex_refs = std::move(vertex_refs);
     mesh_.tetrahedra.clear();
     mesh_.tetrahedron_refs.clear();
-    for (std::size_t t = 0; t < tets_.size(); ++t)
-      if (alive_[t]) mesh_.tetrahedra.push_back(tets_[t]), mesh_.tetrahedron_refs.push_back(refs_[t]);
+    for (std::size_t t = 0; t < tets_.size(); ++t) {
+      if (!alive_[t]) continue;
+      Tetrahedron k = tets_[t];
+      for (std::uint32_t& v : k) v = renumber[v];
+      mesh_.tetrahedra.push_back(k), mesh_.tetrahedron_refs.push_back(refs_[t]);
+    }
+    for (Triangle& tri : mesh_.triangles)
+      for (std::uint32_t& v : tri) v = renumber[v];
+    for (Edge& e : mesh_.edges)
+      for (std::uint32_t& v : e) v = renumber[v];
   }
 
   TetMesh& mesh_;
@@ -463,6 +529,7 @@ class Improver {
   std::vector<Tetrahedron> tets_;
   std::vector<int> refs_;
   std::vector<char> alive_;
+  std::vector<char> removed_;  // vertices contracted away
   std::vector<std::vector<std::uint32_t>> incident_;
   std::vector<Freedom> freedom_;
   std::vector<Point> axis_;

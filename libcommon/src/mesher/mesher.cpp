@@ -60,9 +60,12 @@ class Watchdog {
     thread_.join();
   }
   void begin_phase(const std::string& name) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    phase_ = name;
-    phase_start_ = std::chrono::steady_clock::now();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      phase_ = name;
+      phase_start_ = std::chrono::steady_clock::now();
+    }
+    wake_.notify_all();  // a phase's limit may be shorter than the polling interval
   }
   double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
   double remaining() const { return limit_ > 0 ? limit_ - elapsed() : std::numeric_limits<double>::infinity(); }
@@ -85,13 +88,16 @@ class Watchdog {
       const double memory = resident_bytes();
       if (memory > peak_memory_.load()) peak_memory_.store(memory);
       const double phase_limit = this->phase_limit(phase_);
+      const double phase_left =
+          phase_limit > 0
+              ? phase_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - phase_start_).count()
+              : std::numeric_limits<double>::infinity();
       if (external_ && external_->load()) return stop(StopReason::external);
       if (limit_ > 0 && remaining() <= 0) return stop(StopReason::total_time);
-      if (phase_limit > 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - phase_start_).count() >= phase_limit)
-        return stop(StopReason::phase_time);
+      if (phase_left <= 0) return stop(StopReason::phase_time);
       if (memory_limit_ > 0 && memory > memory_limit_) return stop(StopReason::memory);
-      wake_.wait_for(lock, std::chrono::milliseconds(100));
+      const double wait = std::min({0.1, phase_left, remaining()});
+      wake_.wait_for(lock, std::chrono::duration<double>(wait));
     }
   }
 
@@ -124,6 +130,12 @@ double memory_budget(double max_memory) {
   if (max_memory >= 0) return max_memory;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
   return pages > 0 && page > 0 ? 0.75 * static_cast<double>(pages) * static_cast<double>(page) : 0;
+}
+
+bool HardPlaces::bounds_angles_at(const Point& p) const {
+  for (const Zone& z : angle_bound)
+    if (distance(p, z.centre) <= z.radius) return true;
+  return false;
 }
 
 HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
@@ -170,6 +182,7 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
              " there and slivers are likely (--edge-min-size sets the floor)";
         ++corners;
         if (!sharpest || p.value < sharpest->value) sharpest = &p;
+        places.angle_bound.push_back({p.where, reach});
       } else if (check == Check::close_curves) {
         if (p.value >= size) continue;  // the validator's distance is the largest size anywhere
         m += "feature curves run " + format_number(p.value) + " apart, closer than the curve size " +
@@ -178,6 +191,8 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
         ++close;
         if (!closest || p.value < closest->value) closest = &p;
       } else if (check == Check::near_tangent) {
+        // The wedge is thinner than the size within h / (2 sin(a/2)) of the junction, like a corner.
+        places.angle_bound.push_back({p.where, size / (2 * std::sin(p.value * M_PI / 360))});
         m += "surfaces meet at " + fixed(p.value, 2) +
              " degrees along a junction: no tetrahedron in that wedge can have a dihedral angle above it";
       } else {
@@ -330,7 +345,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
                     fixed(options.improvement.target_angle, 1) + " deg, min " + fixed(r.min_dihedral_before, 2) +
                     " -> " + fixed(r.min_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
                     " edge removals, " + std::to_string(r.face_flips) + " face flips, " +
-                    std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.passes) + " passes)";
+                    std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) + " contractions, " + std::to_string(r.passes) + " passes)";
     report(progress, "improve", 1.0, phase.outcome);
     if (note) note("improve: " + phase.outcome);
     result.phases.push_back(std::move(phase));
@@ -351,14 +366,24 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     const TetQuality q = tet_quality(v[t[0]], v[t[1]], v[t[2]], v[t[3]]);
     result.min_dihedral = std::min(result.min_dihedral, q[Metric::min_dihedral]);
     result.max_dihedral = std::max(result.max_dihedral, q[Metric::max_dihedral]);
-    result.below_5_degrees += q[Metric::min_dihedral] < 5;
     result.below_10_degrees += q[Metric::min_dihedral] < 10;
+    if (q[Metric::min_dihedral] < 5) {
+      ++result.below_5_degrees;
+      result.below_5_at_hard_places += places.bounds_angles_at(0.25 * (v[t[0]] + v[t[1]] + v[t[2]] + v[t[3]]));
+    }
   }
-  if (result.below_5_degrees > 0 && warn)
-    warn(std::to_string(result.below_5_degrees) + " tetrahedra with a dihedral angle under 5 degrees remain (smallest " +
-         fixed(result.min_dihedral, 2) + ")" +
-         (options.threads != 1 ? "; CGAL's parallel mesher sometimes leaves such slivers: try --threads 1" : "") +
-         "; geo-quality locates them");
+  if (result.below_5_degrees > 0 && warn) {
+    const std::size_t elsewhere = result.below_5_degrees - result.below_5_at_hard_places;
+    std::string m = std::to_string(result.below_5_degrees) +
+                    " tetrahedra with a dihedral angle under 5 degrees remain (smallest " +
+                    fixed(result.min_dihedral, 2) + ")";
+    if (result.below_5_at_hard_places > 0)
+      m += ", " + std::to_string(result.below_5_at_hard_places) +
+           " of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles";
+    if (elsewhere > 0 && options.threads != 1)
+      m += "; CGAL's parallel mesher sometimes leaves such slivers: try --threads 1";
+    warn(m + "; geo-quality locates them");
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }
