@@ -257,11 +257,11 @@ void mesh_testdata(const std::string& name, const MeshOptions& options, const st
   const MeshCheck check = check_mesh(complex, result.mesh, label, largest_facet_distance(result));
   print(label, result, check);
   // The sliver removal's promise on models whose own angles allow it, with the
-  // (default) sequential mesher. CGAL's parallel mesher sometimes leaves a flat
-  // tetrahedron the pass cannot fix (measured: 1 run of 6 on the faulted
-  // model ended at 0.00 degrees, the others at 10.6 to 11.4), so there only
-  // the other checks hold.
+  // (default) sequential mesher. With CGAL's parallel mesher (no exuder) the
+  // pass must at least remove the flat tetrahedra it leaves on planar
+  // surfaces (measured since the fix: 12 runs of 12 at 10.9 degrees or more).
   if (options.improve && options.threads == 1) EXPECT_GE(check.min_dihedral, 10.0) << label;
+  if (options.improve && options.threads != 1) EXPECT_GE(check.min_dihedral, 5.0) << label;
 }
 
 }  // namespace
@@ -504,7 +504,9 @@ TEST(MesherTestdata, FaultedAtUtmCoordinates) {
   mesh_testdata("faulted_utm", quick_options(12), "faulted_utm, cell size 12");
 }
 
-// Every option at its default, as a user runs it.
+// Every option at its default, as a user runs it. Before edge contraction the
+// sliver removal stopped at 9.08 degrees here (two free vertices holding a
+// sliver that no move of one alone improves).
 TEST(MesherTestdata, FaultedWithDefaults) { mesh_testdata("faulted", MeshOptions{}, "faulted, defaults"); }
 
 // Two faults meeting at 1 degree (testdata/hardcorner): the default budget
@@ -615,6 +617,43 @@ TEST(MeshImprove, KeepsStrataSurfacesAndConformity) {
   improve_mesh(again, &index, io);
   EXPECT_EQ(again.vertices, improved.vertices);
   EXPECT_EQ(again.tetrahedra, improved.tetrahedra);
+}
+
+// A flat tetrahedron on a planar surface, as CGAL's parallel mesher leaves
+// them: the square abcd on z = 0 is split along ac for the surface (and the
+// stratum below) but along bd for the stratum above, and the flat abcd fills
+// the gap. Removing edge bd must work although the flat tetrahedron's own
+// orientation is exactly zero.
+TEST(MeshImprove, RemovesAFlatTetrahedronOnAPlanarSurface) {
+  TetMesh m;
+  m.vertices = {{-1, 0, 0}, {0, -1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const std::uint32_t a = 0, b = 1, c = 2, d = 3, g = 4, e = 5;
+  auto add = [&](Tetrahedron t, int ref) {
+    const auto& v = m.vertices;
+    if (signed_volume(v[t[0]], v[t[1]], v[t[2]], v[t[3]]) < 0) std::swap(t[0], t[1]);
+    m.tetrahedra.push_back(t);
+    m.tetrahedron_refs.push_back(ref);
+  };
+  add({a, b, c, d}, 1);  // flat
+  add({a, b, d, g}, 1);
+  add({b, c, d, g}, 1);
+  add({a, b, c, e}, 2);
+  add({a, c, d, e}, 2);
+  m.triangles = {{a, b, c}, {a, c, d}};
+  m.triangle_refs = {1, 1};
+  for (std::uint32_t apex : {g, e})  // the boundary
+    for (const auto& [u, w] : {std::pair{a, b}, {b, c}, {c, d}, {d, a}}) {
+      m.triangles.push_back({u, w, apex});
+      m.triangle_refs.push_back(2);
+    }
+  const auto volumes = volumes_by_ref(m);
+  const ImproveReport r = improve_mesh(m, nullptr);
+  EXPECT_LT(r.min_dihedral_before, 0);
+  EXPECT_EQ(r.edge_removals, 1u);
+  EXPECT_GT(r.min_dihedral_after, 30);
+  EXPECT_EQ(m.tetrahedra.size(), 4u);
+  EXPECT_EQ(conformity_faults(m), 0u);
+  for (const auto& [ref, volume] : volumes) EXPECT_NEAR(volumes_by_ref(m)[ref], volume, 1e-12) << ref;
 }
 
 // --grade: small tetrahedra at the surfaces growing to the stratum's size, so

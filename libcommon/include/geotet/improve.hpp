@@ -21,7 +21,10 @@ class SurfaceIndex;
 
 struct ImproveOptions {
   double target_angle = 12;  // degrees: tetrahedra below this minimum dihedral angle are worked on
-  int max_passes = 30;       // passes over the slivers; they stop early when nothing improves
+  // Passes over the slivers; they stop early when nothing improves. Measured on
+  // the faulted model with defaults: 30 passes left 10.4 degrees, 100 left 11.3,
+  // for 0.3 s more (each pass visits only the tetrahedra below the target).
+  int max_passes = 100;
 };
 
 struct ImproveReport {

@@ -73,9 +73,12 @@ struct MeshOptions {
   bool improve = true;
   ImproveOptions improvement;
 
-  // 1 by default: the sequential mesher is deterministic and, measured, CGAL
-  // 5.5's parallel one sometimes leaves a flat tetrahedron the sliver removal
-  // cannot fix (1 run of 6 on the faulted testdata model), for a 1.1x speed-up.
+  // 1 by default: the sequential mesher is deterministic, and two threads are
+  // only 1.1 times faster (refinement 1.24 times; measured on 250k tetrahedra).
+  // CGAL 5.5's parallel mesher, whose exuder is skipped, leaves flat
+  // tetrahedra on planar surfaces; the sliver removal fixes them since it
+  // orders an edge's ring without trusting a flat tetrahedron's orientation
+  // (12 runs of 12 at 10.9 degrees or more, against 1 of 6 at 0.00 before).
   int threads = 1;                       // 0: all cores; 1: sequential and deterministic
   std::size_t max_vertices = 10'000'000; // 0: no limit
   double time_limit = 0;                 // seconds for the whole run, 0: none

@@ -361,8 +361,12 @@ class Improver {
     const std::size_t n = around.size();
     if (n < 3 || n > kMaxRing) return false;
     // The ring, ordered so that (a, b, r[i], r[i+1]) is positively oriented.
-    std::unordered_map<std::uint32_t, std::uint32_t> next;
-    double before = 180;
+    // The cycle comes from which tetrahedra share a vertex, its direction
+    // from the most clearly oriented one: a flat tetrahedron (the one to
+    // remove, often) has no reliable orientation of its own.
+    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> neighbours;
+    double before = 180, clearest = 0;
+    std::array<std::uint32_t, 2> reference{};
     for (std::uint32_t t : around) {
       if (refs_[t] != refs_[around.front()]) return false;
       before = std::min(before, quality(t));
@@ -370,16 +374,23 @@ class Improver {
       int m = 0;
       for (std::uint32_t v : tets_[t])
         if (v != a && v != b) other[m++] = v;
-      if (orient(a, b, other[0], other[1]) < 0) std::swap(other[0], other[1]);
-      next[other[0]] = other[1];
+      neighbours[other[0]].push_back(other[1]);
+      neighbours[other[1]].push_back(other[0]);
+      const double o = orient(a, b, other[0], other[1]);
+      if (std::abs(o) > clearest) clearest = std::abs(o), reference = o > 0 ? other : std::array{other[1], other[0]};
     }
-    std::vector<std::uint32_t> ring{next.begin()->first};
-    for (std::size_t i = 1; i < n; ++i) {
-      const auto it = next.find(ring.back());
-      if (it == next.end()) return false;
-      ring.push_back(it->second);
+    if (clearest == 0 || neighbours.size() != n) return false;
+    for (const auto& [v, list] : neighbours)
+      if (list.size() != 2) return false;
+    std::vector<std::uint32_t> ring{reference[0], reference[1]};
+    while (ring.size() < n) {
+      const std::vector<std::uint32_t>& list = neighbours[ring.back()];
+      ring.push_back(list[0] == ring[ring.size() - 2] ? list[1] : list[0]);
     }
-    if (next.count(ring.back()) == 0 || next[ring.back()] != ring.front()) return false;
+    {
+      const std::vector<std::uint32_t>& last = neighbours[ring.back()];
+      if (std::find(last.begin(), last.end(), ring.front()) == last.end()) return false;
+    }
 
     // Dynamic programme over the triangulations of the ring polygon.
     auto new_pair = [&](std::size_t i, std::size_t k, std::size_t j) {

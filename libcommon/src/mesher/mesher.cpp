@@ -295,11 +295,20 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   };
 
   MeshResult result;
+  // Phases of our own (CGAL's are recorded in mesh_cgal.cpp), so that -v shows where the time goes.
+  auto phase_start = std::chrono::steady_clock::now();
+  auto record = [&](const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    result.phases.push_back({name, std::chrono::duration<double>(now - phase_start).count(),
+                             result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}});
+    phase_start = now;
+  };
   report(progress, "thickness", 0.0);
   const SurfaceIndex index(complex);
   result.sizing = plan_sizes(complex, options, measure_thickness(complex, index));
   const SizingPlan& plan = result.sizing;
   report(progress, "thickness", 1.0);
+  record("thickness");
   for (const std::string& m : plan.refined_requested)
     if (warn) warn(m);
   for (const std::string& m : plan.refined_defaults)
@@ -317,7 +326,9 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
          ", protecting-ball floor " + fixed(plan.edge_min_size, 5));
   }
 
+  phase_start = std::chrono::steady_clock::now();
   const HardPlaces places = hard_places(complex, plan);
+  record("hard places");
   for (const std::string& m : places.messages)
     if (warn) warn(m);
 
@@ -325,7 +336,15 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   const detail::CgalRun run{complex, patches, plan, options, index, stop,
                             [&watchdog] { return watchdog.remaining(); }, tracked, note};
   try {
+    const auto cgal_start = std::chrono::steady_clock::now();
     detail::run_cgal_mesher(run, result);
+    // What CGAL's phases do not count: building the domain's AABB trees and the conversion to our mesh.
+    double in_phases = 0;
+    for (const MeshPhase& p : result.phases)
+      if (p.name != "thickness" && p.name != "hard places") in_phases += p.seconds;
+    result.phases.push_back(
+        {"output", std::chrono::duration<double>(std::chrono::steady_clock::now() - cgal_start).count() - in_phases,
+         result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}});
   } catch (const detail::MeshStopped& stopped) {
     throw RejectedError("", "meshing stopped during " + stopped.phase + ": " +
                                 stop_explanation(stopped, watchdog, options, plan, places) + "; nothing was written");
@@ -352,6 +371,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   }
 
   // Self-check: every stratum keeps its volume.
+  phase_start = std::chrono::steady_clock::now();
   result.fidelity = check_fidelity(result.mesh, complex);
   for (const StratumFidelity& v : result.fidelity.strata) {
     if (v.relative_error <= 0.01 || v.model_volume <= 0) continue;
@@ -381,9 +401,10 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       m += ", " + std::to_string(result.below_5_at_hard_places) +
            " of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles";
     if (elsewhere > 0 && options.threads != 1)
-      m += "; CGAL's parallel mesher sometimes leaves such slivers: try --threads 1";
+      m += "; CGAL's parallel mesher leaves more slivers than the sequential one: try --threads 1";
     warn(m + "; geo-quality locates them");
   }
+  record("check");
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
 }

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# geo-mesh on the RING benchmark models A1 and A2 (../shared/data, GOCAD
+# Model3d with regions; skipped when absent): the defaults beside the paper's
+# optimisers (--paper: ODT, Lloyd, perturb, exude), one thread, the model's
+# default sizes. Issue 10 asks for a minimum dihedral angle of 10 degrees on
+# both in at most about twice the time of CGAL's defaults; this prints time,
+# count, peak memory, dihedral range, tetrahedra under 10 degrees and the
+# worst region volume error (each region's below the table).
+#
+#   bash bench/bench_ring.sh [BIN_DIR] [DATA_DIR]
+#
+# BIN_DIR defaults to build/bin, DATA_DIR to ../shared/data beside this
+# checkout. The paper's settings take minutes on A2. Timings vary by about 40
+# percent from run to run on shared machines; never assert on them.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+BIN=${1:-$here/build/bin}
+DATA=${2:-$here/../shared/data}
+SIZE=""
+[ -x "$BIN/geo-mesh" ] || { echo "no $BIN/geo-mesh; build it first" >&2; exit 2; }
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/geotet-bench-ring.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+. "$here/bench/lib_mesh.sh"
+
+names=()
+for model in A1 A2; do
+  MODEL=$DATA/ringmesh_model$model/model$model.ml
+  if [ ! -e "$MODEL" ]; then
+    echo "(RING model $model absent: $MODEL)"
+    continue
+  fi
+  run "${model}_default" --threads 1
+  run "${model}_paper" --threads 1 --paper
+  # The defaults with CGAL's optimisers only (no sliver removal of ours): what CGAL alone reaches.
+  run "${model}_cgal" --threads 1 --no-improve
+  names+=("${model}_default" "${model}_paper" "${model}_cgal")
+done
+[ ${#names[@]} -gt 0 ] || exit 0
+echo "geo-mesh on RING models A1 and A2, default sizes, one thread, $(nproc) cores"
+echo
+header
+for name in "${names[@]}"; do
+  case $name in
+    *_default) label="${name%%_*} defaults" ;;
+    *_paper) label="${name%%_*} --paper" ;;
+    *_cgal) label="${name%%_*} defaults --no-improve" ;;
+  esac
+  row "$name" "$label"
+done
+echo
+volume_errors "${names[@]}"
+echo
+phases "${names[@]}"

@@ -1,0 +1,80 @@
+# Shared by the geo-mesh benchmarks (bench_mesh.sh, bench_ring.sh): run one
+# geo-mesh configuration and print its table row. Expects BIN, MODEL, WORK and
+# SIZE (empty: the model's default sizes) to be set by the caller.
+
+have_time=false
+[ -x /usr/bin/time ] && /usr/bin/time -v true >/dev/null 2>&1 && have_time=true
+
+# run NAME ARGS...: meshes $MODEL, leaves geo-mesh's messages in $WORK/NAME.err
+# and /usr/bin/time's in $WORK/NAME.time.
+run() {
+  local name=$1; shift
+  local start end
+  local size=()
+  [ -n "${SIZE:-}" ] && size=(--cell-size "$SIZE")
+  start=$(date +%s.%N)
+  if $have_time; then
+    /usr/bin/time -v -o "$WORK/$name.time" "$BIN/geo-mesh" -v "${size[@]}" "$@" "$MODEL" \
+      -o "$WORK/$name.mesh" 2>"$WORK/$name.err" || true
+  else
+    "$BIN/geo-mesh" -v "${size[@]}" "$@" "$MODEL" -o "$WORK/$name.mesh" 2>"$WORK/$name.err" || true
+    : >"$WORK/$name.time"
+  fi
+  end=$(date +%s.%N)
+  echo "$start $end" >"$WORK/$name.wall"
+}
+
+# The table's header and one row per run (a failed run shows its error).
+header() {
+  printf "| %-34s | %8s | %8s | %8s | %7s | %6s | %6s | %6s | %8s |\n" \
+    "run" "wall s" "tets" "tets/s" "peak" "min dh" "max dh" "<10 dg" "worst %"
+  printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" "------------------------------------" "----------" "----------" \
+    "----------" "---------" "--------" "--------" "--------" "----------"
+}
+
+row() {
+  local name=$1 label=$2
+  local err=$WORK/$name.err
+  awk -v label="$label" -v wall="$(cat "$WORK/$name.wall")" -v timefile="$WORK/$name.time" '
+    BEGIN {
+      split(wall, w, " "); seconds = w[2] - w[1]; peak = "n/a"; worst = 0
+      while ((getline line < timefile) > 0)
+        if (line ~ /Maximum resident set size/) { n = split(line, f, " "); peak = sprintf("%.0f MB", f[n] / 1024) }
+    }
+    /tetrahedra, .* triangles, .* feature edges in/ {
+      tets = $4
+      match($0, /dihedral angles [0-9.]+ to [0-9.]+/); split(substr($0, RSTART, RLENGTH), d, " ")
+      lo = d[3]; hi = d[5]
+      match($0, /[0-9]+ tetrahedra under 10/); split(substr($0, RSTART, RLENGTH), u, " "); under = u[1]
+    }
+    /: volume .*, error .* percent/ {
+      e = $(NF - 1); if (e < 0) e = -e; if (e + 0 > worst + 0) worst = e
+    }
+    END {
+      printf "| %-34s | %8.1f | %8s | %8.0f | %7s | %6s | %6s | %6s | %8.3f |\n",
+        label, seconds, tets, tets / seconds, peak, lo, hi, under, worst
+    }' "$err"
+}
+
+
+# volume_errors NAME...: each stratum's volume error per run.
+volume_errors() {
+  echo "Volume error per stratum (percent; mesh against the volume its surfaces enclose):"
+  for name in "$@"; do
+    printf "  %-9s" "$name:"
+    grep -E ": volume .*, error .* percent" "$WORK/$name.err" | sed -E "s/.*stratum [0-9]+ '([^']*)'.*error ([-0-9.]+) percent/\1 \2/" |
+      tr '\n' ' '
+    echo
+  done
+}
+
+# phases NAME...: seconds per phase per run.
+phases() {
+  echo "Phases (seconds):"
+  for name in "$@"; do
+    printf "  %-9s" "$name:"
+    grep -E "^geo-mesh: (features|protection|refinement|odt|lloyd|perturb|exude|improve): [0-9.]+ s," "$WORK/$name.err" |
+      sed -E 's/^geo-mesh: ([a-z]+): ([0-9.]+) s.*/\1 \2/' | tr '\n' ' '
+    echo
+  done
+}
