@@ -90,8 +90,9 @@ run 1 geo-mesh --time-limit protection=0.001 "$TESTDATA/hardcorner.gtc" -o hardc
 expect_in err "4 feature corners under 5 degrees (smallest 1.00 at (50, 40,"
 no_leftovers hardcorner-stopped.mesh
 # The hard places of the faulted model: its thin layers' traces run 2 apart.
-run 0 geo-mesh --threads 1 --cell-size 12 --no-exude --no-improve "$TESTDATA/faulted.gtc" -o hard.mesh
-expect_in err "feature curves run 2 apart, closer than the curve size 8"
+run 0 geo-mesh -v --threads 1 --cell-size 12 --no-exude --no-improve "$TESTDATA/faulted.gtc" -o hard.mesh
+expect_in err "pairs of feature curves run closer than the curve size (closest 2 apart at"
+expect_in err "geo-mesh: hard place at (10.54285714, 0, 21) ('h1', 'south', 'h2'): feature curves run 2 apart, closer than the curve size 8"
 # Ctrl-C: the process dies by the signal and leaves nothing.
 geo-mesh --threads 1 --cell-size 2 "$TESTDATA/faulted.gtc" -o interrupted.mesh 2>/dev/null &
 pid=$!

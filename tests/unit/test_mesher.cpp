@@ -745,12 +745,25 @@ TEST(MesherHardPlaces, CloseCurvesAreReportedWithTheSizeTheyForce) {
   SizingPlan plan;
   plan.edge_size = 0.5;
   plan.edge_min_size = 0.01;
-  const HardPlaces places = hard_places(strip, plan);
+  HardPlaces places = hard_places(strip, plan);
+  // The floor (0.01) lets balls shrink to half the gap: a note, and one warning in all.
+  ASSERT_EQ(places.notes.size(), 1u);
+  EXPECT_NE(places.notes[0].find("run 0.2 apart, closer than the curve size 0.5"), std::string::npos)
+      << places.notes[0];
+  EXPECT_NE(places.notes[0].find("shrink to about 0.1"), std::string::npos) << places.notes[0];
   ASSERT_EQ(places.messages.size(), 1u);
-  EXPECT_NE(places.messages[0].find("run 0.2 apart, closer than the curve size 0.5"), std::string::npos)
+  EXPECT_NE(places.messages[0].find("1 pair of feature curves run closer than the curve size (closest 0.2 apart"),
+            std::string::npos)
       << places.messages[0];
-  EXPECT_NE(places.messages[0].find("shrink to about 0.1"), std::string::npos) << places.messages[0];
   EXPECT_DOUBLE_EQ(places.closest_curves, 0.2);
+  // A floor above half the gap: the balls would overlap, a warning of its own.
+  plan.edge_min_size = 0.15;
+  places = hard_places(strip, plan);
+  ASSERT_EQ(places.messages.size(), 1u);
+  EXPECT_TRUE(places.notes.empty());
+  EXPECT_NE(places.messages[0].find("the protecting-ball floor 0.15 is larger than that"), std::string::npos)
+      << places.messages[0];
+  plan.edge_min_size = 0.01;
   plan.edge_size = 0.15;  // finer than the gap: nothing to report
   EXPECT_TRUE(hard_places(strip, plan).messages.empty());
 }

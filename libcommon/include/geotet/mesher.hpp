@@ -183,7 +183,8 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
 // its location, surfaces and the size it forces; geo-mesh warns with them.
 constexpr std::size_t kHardPlacesListed = 10;  // per kind; the rest are counted
 struct HardPlaces {
-  std::vector<std::string> messages;  // one per place
+  std::vector<std::string> messages;  // warnings, one per place (close curves the mesh resolves: one in all)
+  std::vector<std::string> notes;     // the close curves the mesh resolves, one per pair
   // The places that can keep CGAL's protection from finishing (small-angle
   // corners, close curves), in a line for a stop message; empty when none.
   std::string protection_summary;

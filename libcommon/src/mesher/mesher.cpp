@@ -164,7 +164,7 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
     return names.empty() ? std::string("the model") : names;
   };
   HardPlaces places;
-  std::size_t corners = 0, close = 0;
+  std::size_t corners = 0, close = 0, resolved_close = 0;
   const Problem* sharpest = nullptr;
   const Problem* closest = nullptr;
   for (const Check check : {Check::feature_corner, Check::close_curves, Check::near_tangent, Check::short_feature_edge}) {
@@ -190,6 +190,15 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
              " along them, and the mesh is that fine there";
         ++close;
         if (!closest || p.value < closest->value) closest = &p;
+        // Balls can shrink that far (the floor is below half the gap): a
+        // thin layer's traces, resolved at a cost. A note each, one warning in all.
+        if (p.value / 2 >= plan.edge_min_size) {
+          places.notes.push_back(std::move(m));
+          ++resolved_close;
+          continue;
+        }
+        m += "; the protecting-ball floor " + format_number(plan.edge_min_size) +
+             " is larger than that, so the two curves' balls overlap and protection may not finish there";
       } else if (check == Check::near_tangent) {
         // The wedge is thinner than the size within h / (2 sin(a/2)) of the junction, like a corner.
         places.angle_bound.push_back({p.where, size / (2 * std::sin(p.value * M_PI / 360))});
@@ -214,6 +223,11 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
       places.messages.push_back(std::to_string(more) + " more " + to_string(check) +
                                 " places (geo-validate lists them all)");
   }
+  if (resolved_close > 0)
+    places.messages.push_back(std::to_string(resolved_close) + " pair" + (resolved_close == 1 ? "" : "s") +
+                              " of feature curves run closer than the curve size (closest " +
+                              format_number(closest->value) + " apart at " + format_point(closest->where) +
+                              "): protection and the mesh get as fine as half the gap there (-v lists them)");
   if (closest) places.closest_curves = closest->value;
   if (sharpest)
     places.protection_summary += std::to_string(corners) + " feature corner" + (corners == 1 ? "" : "s") +
@@ -331,6 +345,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   record("hard places");
   for (const std::string& m : places.messages)
     if (warn) warn(m);
+  for (const std::string& m : places.notes)
+    if (note) note(m);
 
   const std::vector<PatchSource> patches = patch_sources(complex);
   const detail::CgalRun run{complex, patches, plan, options, index, stop,
