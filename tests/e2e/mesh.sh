@@ -85,6 +85,7 @@ run 0 geo-mesh "$TESTDATA/hardcorner.gtc" -o hardcorner.mesh
 expect_in err "feature curves meet at 1.00 degrees"
 expect_in err "surfaces meet at 1.00 degrees along a junction"
 expect_in err "of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles"
+expect_in err "stratum 'middle' (2) is only about 0.342 thick between 'fault_a' and 'fault_b'"
 [ -s hardcorner.mesh ] || fail "no hardcorner.mesh"
 run 1 geo-mesh --time-limit protection=0.001 "$TESTDATA/hardcorner.gtc" -o hardcorner-stopped.mesh
 expect_in err "4 feature corners under 5 degrees (smallest 1.00 at (50, 40,"

@@ -528,13 +528,16 @@ TEST(MesherTestdata, HardCornerFinishesAndExplainsItsSlivers) {
   // 298 of 6625 triangles nearer the other fault, all in the wedge).
   std::cout << "[ mesh     ] hardcorner: " << check.triangle_mismatches_at_hard_places
             << " triangles nearer another surface where the 1-degree places bound the mesh\n";
-  std::size_t corners = 0, tangent = 0;
+  std::size_t corners = 0, tangent = 0, wedges = 0;
   for (const std::string& w : warnings) {
     corners += w.find("feature curves meet at 1.00 degrees") != std::string::npos;
     tangent += w.find("surfaces meet at 1.00 degrees") != std::string::npos;
+    wedges += w.find("thick between 'fault_a' and 'fault_b'") != std::string::npos &&
+              w.find("the mesh cannot separate the two surfaces there") != std::string::npos;
   }
   EXPECT_EQ(corners, 4u) << "the branch line meets bottom, h1, h2 and top";
   EXPECT_GT(tangent, 0u);
+  EXPECT_EQ(wedges, 3u) << "each stratum's piece of the wedge is thinner than the facet distance";
   EXPECT_EQ(result.fidelity.strata.size(), 3u);
   EXPECT_EQ(result.below_5_at_hard_places, result.below_5_degrees) << "slivers away from the hard places";
 }

@@ -173,6 +173,13 @@ struct SizingPlan {
   std::vector<std::string> refined_requested;  // the user's sizes
   std::vector<std::string> refined_defaults;   // derived defaults
 };
+// Pieces of a stratum thinner than the plan's facet distance there (a wedge
+// between two faults inside one stratum, which the thin-layer rule, measuring
+// whole strata, does not see), where the mesh cannot separate the two
+// surfaces: a warning per stratum and pair of surfaces where such thickness
+// samples make at least 1 percent of its boundary.
+std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index, const SizingPlan& plan);
+
 // Throws RejectedError for unknown names, non-positive sizes and, with
 // strict_sizes, for a requested size that cannot resolve a stratum.
 SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,

@@ -347,6 +347,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (warn) warn(m);
   for (const std::string& m : places.notes)
     if (note) note(m);
+  for (const std::string& m : thin_pieces(complex, index, plan))
+    if (warn) warn(m);
 
   const std::vector<PatchSource> patches = patch_sources(complex);
   const detail::CgalRun run{complex, patches, plan, options, index, stop,

@@ -4,6 +4,7 @@
 // silently, facts.md): facet distance <= thickness / 5 on every patch bounding it.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <tuple>
 #include <sstream>
@@ -27,6 +28,9 @@ constexpr double kEdgeFloorPerEdgeSize = 1.0 / 8;   // protecting-ball floor
 constexpr double kEdgeFloorPerThickness = 1.0 / 4;
 constexpr double kSamplesPerPartSide = 512;
 constexpr double kMinimumThicknessPerDiagonal = 1e-5;
+// thin_pieces: a piece thinner than the facet distance counts when its samples
+// are this share of the stratum's boundary (every acute junction has a few).
+constexpr double kThinPieceShare = 0.01;
 
 int max_subdomain_id(const SurfaceComplex& complex) {
   int n = 0;
@@ -125,19 +129,31 @@ std::vector<PatchSource> patch_sources(const SurfaceComplex& complex) {
   return patches;
 }
 
-std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, const SurfaceIndex& index) {
-  const int n = max_subdomain_id(complex);
-  struct Sample {
-    double distance, weight;
-  };
-  std::vector<std::vector<Sample>> samples(static_cast<std::size_t>(n) + 1);
-  // Points in triangles from the R2 low-discrepancy sequence (deterministic).
+namespace {
+
+// One thickness sample: a ray from a point of a part, along its normal into
+// the stratum on that side, to the next surface.
+struct ThicknessSample {
+  int stratum;
+  std::uint32_t surface, part;  // where the ray starts
+  Point from;
+  double distance, weight;      // weight: the area the sample stands for
+  std::size_t hit;              // the triangle it ends on (SurfaceIndex order)
+};
+
+// Calls `use` for every sample: about kSamplesPerPartSide per side of every
+// part, spread by area, at points of the R2 low-discrepancy sequence
+// (deterministic).
+template <class Use>
+void for_each_thickness_sample(const SurfaceComplex& complex, const SurfaceIndex& index, int max_id, const Use& use) {
   const double g = 1.32471795724474602596;
   const double a1 = 1 / g, a2 = 1 / (g * g);
   std::uint64_t sequence = 0;
   std::size_t base = 0;  // index of the part's first triangle in `index`
-  for (const Surface& surface : complex.surfaces) {
-    for (const Part& part : surface.parts) {
+  for (std::uint32_t si = 0; si < complex.surfaces.size(); ++si) {
+    const Surface& surface = complex.surfaces[si];
+    for (std::uint32_t pi = 0; pi < surface.parts.size(); ++pi) {
+      const Part& part = surface.parts[pi];
       double area = 0;
       for (const Triangle& t : part.triangles)
         area += norm(area_normal(complex.vertices[t[0]], complex.vertices[t[1]], complex.vertices[t[2]])) / 2;
@@ -145,7 +161,7 @@ std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, c
         const double per_sample = area / kSamplesPerPartSide;
         for (const int side : {+1, -1}) {
           const int id = side > 0 ? part.sides.front : part.sides.back;
-          if (id <= 0 || id > n) continue;
+          if (id <= 0 || id > max_id) continue;
           double carry = 0.5;
           for (std::size_t i = 0; i < part.triangles.size(); ++i) {
             const Triangle& t = part.triangles[i];
@@ -162,7 +178,8 @@ std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, c
               double v = std::fmod(0.5 + a2 * static_cast<double>(sequence), 1.0);
               if (u + v > 1) u = 1 - u, v = 1 - v;
               const Point q = a + u * (b - a) + v * (c - a);
-              if (auto hit = index.first_hit(q, dir, base + i)) samples[id].push_back({hit->distance, per_sample});
+              if (auto hit = index.first_hit(q, dir, base + i))
+                use(ThicknessSample{id, si, pi, q, hit->distance, per_sample, hit->triangle});
             }
           }
         }
@@ -170,6 +187,19 @@ std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, c
       base += part.triangles.size();
     }
   }
+}
+
+}  // namespace
+
+std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, const SurfaceIndex& index) {
+  const int n = max_subdomain_id(complex);
+  struct Sample {
+    double distance, weight;
+  };
+  std::vector<std::vector<Sample>> samples(static_cast<std::size_t>(n) + 1);
+  for_each_thickness_sample(complex, index, n, [&](const ThicknessSample& t) {
+    samples[t.stratum].push_back({t.distance, t.weight});
+  });
   std::vector<StratumThickness> result(static_cast<std::size_t>(n) + 1);
   for (int id = 1; id <= n; ++id) {
     std::vector<Sample>& s = samples[id];
@@ -314,6 +344,60 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
     plan.edge_min_size = std::isfinite(floor) ? floor : 0;
   }
   return plan;
+}
+
+std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index, const SizingPlan& plan) {
+  const int n = max_subdomain_id(complex);
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> patch_of;
+  const std::vector<PatchSource> patches = patch_sources(complex);
+  for (std::size_t i = 0; i < patches.size(); ++i) patch_of[{patches[i].surface, patches[i].part}] = i;
+  struct Thin {
+    double distance, weight, facet_distance;
+    Point from;
+  };
+  struct Group {
+    std::vector<Thin> thin;
+    double thin_area = 0;
+  };
+  std::map<std::tuple<int, std::uint32_t, std::uint32_t>, Group> groups;  // stratum, two surfaces
+  std::vector<double> stratum_area(static_cast<std::size_t>(n) + 1, 0);
+  for_each_thickness_sample(complex, index, n, [&](const ThicknessSample& t) {
+    stratum_area[t.stratum] += t.weight;
+    const auto patch = patch_of.find({t.surface, t.part});
+    if (patch == patch_of.end()) return;
+    const double facet_distance = plan.patch_facet_distance[patch->second];
+    if (t.distance >= facet_distance) return;  // the mesh can tell the two surfaces apart
+    const std::uint32_t other = index.triangles()[t.hit].surface;
+    Group& g = groups[{t.stratum, std::min(t.surface, other), std::max(t.surface, other)}];
+    g.thin.push_back({t.distance, t.weight, facet_distance, t.from});
+    g.thin_area += t.weight;
+  });
+  std::vector<std::string> messages;
+  for (auto& [key, g] : groups) {
+    const auto& [id, a, b] = key;
+    if (g.thin_area < kThinPieceShare * stratum_area[id]) continue;
+    std::sort(g.thin.begin(), g.thin.end(), [](const Thin& x, const Thin& y) {
+      return std::tie(x.distance, x.from) < std::tie(y.distance, y.from);
+    });
+    double sum = 0;
+    const Thin* median = &g.thin.front();
+    for (const Thin& t : g.thin)
+      if ((sum += t.weight) >= g.thin_area / 2) {
+        median = &t;
+        break;
+      }
+    const std::string between = a == b ? "between two sheets of '" + complex.surfaces[a].name + "'"
+                                       : "between '" + complex.surfaces[a].name + "' and '" +
+                                             complex.surfaces[b].name + "'";
+    messages.push_back(
+        stratum_label(complex, id) + " is only about " + format_number(median->distance) + " thick " + between +
+        " over " + format_number(100 * g.thin_area / stratum_area[id]) + " percent of its boundary, near " +
+        format_point(median->from) + ": the facet distance " + format_number(median->facet_distance) +
+        " there is larger (the whole stratum is thicker, so the thin-layer rule does not apply): the mesh "
+        "cannot separate the two surfaces there; --facet-distance " + complex.surfaces[b].name + "=" +
+        format_number(median->distance * kDistancePerThickness) + " resolves it, at the cost of many more tetrahedra");
+  }
+  return messages;
 }
 
 }  // namespace geotet
