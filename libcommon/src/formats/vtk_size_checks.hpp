@@ -180,7 +180,8 @@ class XmlCountCheck {
   }
 
   // VTK 9.1 also dereferences a null when it cannot read a cell data array
-  // (too few values, or one that is not a number of its type): the ASCII ones
+  // (too few values, or one that is not a number of its type), and leaks the
+  // array when it cannot read a cell list's offsets or types: the ASCII ones
   // are read here first. (Binary ones are not; see docs/RELIABILITY.md.)
   void check_ascii_cell_data(vtkXMLDataElement& piece) const {
     long long cells = 0;
@@ -188,36 +189,49 @@ class XmlCountCheck {
       long long n = 0;
       piece.GetScalarAttribute((std::string("NumberOf") + kind).c_str(), n);
       cells += std::max(n, 0LL);
+      vtkXMLDataElement* list = n > 0 ? piece.FindNestedElementWithName(kind) : nullptr;
+      for (int i = 0; list && i < list->GetNumberOfNestedElements(); ++i) {
+        vtkXMLDataElement& array = *list->GetNestedElement(i);
+        const char* name = array.GetAttribute("Name");
+        // Offsets and types: one a cell; connectivity: as many as the offsets say (checked elsewhere).
+        const bool per_cell = name && (std::strcmp(name, "offsets") == 0 || std::strcmp(name, "types") == 0);
+        check_ascii_values(array, n, per_cell ? n : 0, std::string(kind) + " array");
+      }
     }
     vtkXMLDataElement* data = piece.FindNestedElementWithName("CellData");
     for (int i = 0; data && cells > 0 && i < data->GetNumberOfNestedElements(); ++i) {
       vtkXMLDataElement& array = *data->GetNestedElement(i);
-      const char* format = array.GetAttribute("format");
-      const char* type = array.GetAttribute("type");
-      if (std::strcmp(array.GetName(), "DataArray") != 0 || !format || std::strcmp(format, "ascii") != 0 || !type ||
-          std::strcmp(type, "String") == 0)
-        continue;
       long long components = 1;
       array.GetScalarAttribute("NumberOfComponents", components);
-      const std::size_t start = element_data_start(array);
-      const std::string_view text = start == std::string::npos ? std::string_view()
-                                                                : std::string_view(content_).substr(start, content_.find('<', start) - start);
-      long long values = 0;
-      for (std::size_t pos = 0; pos < text.size();) {
-        pos = text.find_first_not_of(" \t\r\n", pos);
-        if (pos == std::string_view::npos) break;
-        const std::size_t end = std::min(text.find_first_of(" \t\r\n", pos), text.size());
-        if (!fits_type(text.substr(pos, end - pos), type))
-          at(array).fail("cell data array " + printable(array.GetAttribute("Name") ? array.GetAttribute("Name") : "") +
-                         ": " + printable(text.substr(pos, end - pos)) + " is not a value of type " + type);
-        ++values;
-        pos = end;
-      }
-      if (values < cells * std::max(components, 1LL))
-        at(array).fail("cell data array " + printable(array.GetAttribute("Name") ? array.GetAttribute("Name") : "") + " has " +
-                       std::to_string(values) + " values; the piece's " + std::to_string(cells) + " cells need " +
-                       std::to_string(cells * std::max(components, 1LL)));
+      check_ascii_values(array, cells, cells * std::max(components, 1LL), "cell data array");
     }
+  }
+
+  // An ASCII DataArray of numbers: every word a value of its type, and at
+  // least `needed` of them (for a piece of `cells` cells). Other arrays are left to VTK.
+  void check_ascii_values(vtkXMLDataElement& array, long long cells, long long needed, const std::string& what) const {
+    const char* format = array.GetAttribute("format");
+    const char* type = array.GetAttribute("type");
+    if (std::strcmp(array.GetName(), "DataArray") != 0 || !format || std::strcmp(format, "ascii") != 0 || !type ||
+        std::strcmp(type, "String") == 0)
+      return;
+    const std::string name = what + " " + printable(array.GetAttribute("Name") ? array.GetAttribute("Name") : "");
+    const std::size_t start = element_data_start(array);
+    const std::string_view text = start == std::string::npos ? std::string_view()
+                                                              : std::string_view(content_).substr(start, content_.find('<', start) - start);
+    long long values = 0;
+    for (std::size_t pos = 0; pos < text.size();) {
+      pos = text.find_first_not_of(" \t\r\n", pos);
+      if (pos == std::string_view::npos) break;
+      const std::size_t end = std::min(text.find_first_of(" \t\r\n", pos), text.size());
+      if (!fits_type(text.substr(pos, end - pos), type))
+        at(array).fail(name + ": " + printable(text.substr(pos, end - pos)) + " is not a value of type " + type);
+      ++values;
+      pos = end;
+    }
+    if (values < needed)
+      at(array).fail(name + " has " + std::to_string(values) + " values; the piece's " + std::to_string(cells) +
+                     " cells need " + std::to_string(needed));
   }
 
   // Whether an ASCII word reads as a value of the named VTK XML type.
@@ -496,12 +510,28 @@ class LegacyLayoutCheck {
   // what VTK allocates, times the CELL_DATA / POINT_DATA count for some.
   void check_attribute_lines() {
     unsigned long long section_count = 1;
+    std::string previous;  // the keyword of the last keyword line
     while (pos_ < content_.size()) {
       const std::size_t line_start = pos_;
       const std::vector<std::string_view> words = split_words(trim(rest_of_line()));
       if (words.empty() || !std::isalpha(static_cast<unsigned char>(words[0][0]))) continue;
       const std::string keyword = to_lower(words[0]);
       const LineAt at{label_, content_, line_start};
+      // LOOKUP_TABLE after SCALARS names a table; anywhere else it is one,
+      // LOOKUP_TABLE <name> <size> and size RGBA values. VTK 9.1 leaks the
+      // table when it cannot read them, so they are checked here. VTK reads
+      // words, and a number ends where a letter starts ("0LOOKUP_TABLE"), so
+      // the keyword is looked for in every word of the line.
+      for (std::size_t k = 0; k < words.size(); ++k) {
+        std::string_view w = words[k];
+        bool whole = false;
+        if (leading_integer(w, &whole) && !whole) w.remove_prefix(w.find_first_not_of("+-0123456789"));
+        if (to_lower(w) != "lookup_table" || (k == 0 && previous == "scalars")) continue;
+        check_lookup_table(at, std::vector<std::string_view>(words.begin() + static_cast<std::ptrdiff_t>(k),
+                                                             words.end()));
+        break;
+      }
+      previous = keyword;
       unsigned long long values = 1;
       for (std::size_t k = 1; k < words.size(); ++k) {
         const std::optional<long long> n = leading_integer(words[k]);
@@ -514,6 +544,18 @@ class LegacyLayoutCheck {
         values = std::min(values * section_count, 1ULL << 62);
       check_declared_count(at, static_cast<long long>(values), keyword + " value", content_.size(), 8, max_elements_);
     }
+  }
+
+  void check_lookup_table(const LineAt& at, const std::vector<std::string_view>& words) const {
+    const std::optional<long long> size = words.size() >= 3 ? whole_integer(words[2]) : std::nullopt;
+    if (!size || *size < 0)
+      at.fail("expected LOOKUP_TABLE <name> <size>, found " + printable(std::string(words.size() > 1 ? words[1] : "")) +
+              (words.size() > 2 ? " " + printable(std::string(words[2])) : std::string()));
+    // Binary: four bytes (RGBA) an entry after the line; ASCII: at least four characters.
+    const unsigned long long needed = 4ULL * static_cast<unsigned long long>(*size);
+    if (needed > content_.size() - pos_)
+      at.fail("the lookup table declares " + std::to_string(*size) + " entries (" + std::to_string(needed) +
+              " bytes at least), the file ends " + std::to_string(content_.size() - pos_) + " bytes after it");
   }
 
   std::size_t skip_blanks() {
