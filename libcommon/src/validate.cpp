@@ -528,6 +528,18 @@ class Validator {
     }
   }
 
+  // The surfaces of the problem's edges, and a triangle at each, for the report.
+  void add_edge_sites(Problem& p) const {
+    for (const auto& e : p.edges) {
+      auto [first, last] = edges_->find(e[0], e[1]);
+      for (const EdgeUse* u = first; u != last; ++u) {
+        const std::uint32_t s = surface_of(u->triangle);
+        if (std::find(p.surfaces.begin(), p.surfaces.end(), s) == p.surfaces.end()) p.surfaces.push_back(s);
+      }
+      if (first != last) p.triangles.push_back(site(first->triangle));
+    }
+  }
+
   // Feature curves meeting at a small angle: the smallest angle between two
   // feature edges at each vertex.
   void check_feature_corners() {
@@ -553,14 +565,7 @@ class Validator {
         Problem p;
         const std::uint32_t ea = feature_ends_[best_a].second, eb = feature_ends_[best_b].second;
         p.edges = {{std::min(v, ea), std::max(v, ea)}, {std::min(v, eb), std::max(v, eb)}};
-        for (const auto& e : p.edges) {
-          auto [first, last] = edges_->find(e[0], e[1]);
-          for (const EdgeUse* u = first; u != last; ++u) {
-            const std::uint32_t s = surface_of(u->triangle);
-            if (std::find(p.surfaces.begin(), p.surfaces.end(), s) == p.surfaces.end()) p.surfaces.push_back(s);
-          }
-          if (first != last) p.triangles.push_back(site(first->triangle));
-        }
+        add_edge_sites(p);
         p.vertices = {v};
         p.where = P(v);
         p.value = best;
@@ -659,14 +664,7 @@ class Validator {
     for (const auto& [key, closest] : pairs) {
       Problem p;
       p.edges = {edges[closest.a], edges[closest.b]};
-      for (const auto& e : p.edges) {
-        auto [first, last] = edges_->find(e[0], e[1]);
-        for (const EdgeUse* u = first; u != last; ++u) {
-          const std::uint32_t s = surface_of(u->triangle);
-          if (std::find(p.surfaces.begin(), p.surfaces.end(), s) == p.surfaces.end()) p.surfaces.push_back(s);
-        }
-        if (first != last) p.triangles.push_back(site(first->triangle));
-      }
+      add_edge_sites(p);
       p.where = 0.5 * (midpoint(P(p.edges[0][0]), P(p.edges[0][1])) + midpoint(P(p.edges[1][0]), P(p.edges[1][1])));
       p.value = closest.distance;
       add(Check::close_curves, std::move(p));
