@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <thread>
 #include <type_traits>
@@ -280,15 +281,25 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
                  const Point& offset, MeshResult& result) {
   using Vertex_handle = typename C3t3::Vertex_handle;
   TetMesh& mesh = result.mesh;
-  std::unordered_map<const void*, std::uint32_t> ids;
+  // Our vertex ids by CGAL's time stamps (unique per vertex, about as many as
+  // there are vertices), numbered in the order the cells first use them; a
+  // vector, not a hash map: this runs once per corner of every tetrahedron.
+  constexpr std::uint32_t kUnset = std::numeric_limits<std::uint32_t>::max();
+  std::size_t last_stamp = 0;
+  for (auto v : c3t3.triangulation().finite_vertex_handles()) last_stamp = std::max(last_stamp, v->time_stamp());
+  std::vector<std::uint32_t> ids(last_stamp + 1, kUnset);
+  mesh.vertices.reserve(c3t3.triangulation().number_of_vertices());
+  mesh.tetrahedra.reserve(c3t3.number_of_cells_in_complex());
+  mesh.tetrahedron_refs.reserve(c3t3.number_of_cells_in_complex());
   auto id = [&](Vertex_handle v) {
-    auto [it, inserted] = ids.emplace(&*v, static_cast<std::uint32_t>(mesh.vertices.size()));
-    if (inserted) {
+    std::uint32_t& slot = ids[v->time_stamp()];
+    if (slot == kUnset) {
+      slot = static_cast<std::uint32_t>(mesh.vertices.size());
       const auto& p = v->point();
       mesh.vertices.push_back(Point{p.x(), p.y(), p.z()} + offset);
       mesh.vertex_refs.push_back(0);
     }
-    return it->second;
+    return slot;
   };
   auto cgal_point = [&](std::uint32_t v) {
     const Point& p = mesh.vertices[v];
@@ -464,7 +475,8 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
       return exude_sequential(c3t3, limit, options.exude, run.note);
   });
 
-  if constexpr (std::is_same_v<Tag, CGAL::Parallel_tag>) c3t3.remove_isolated_vertices();
+  // No remove_isolated_vertices() as make_mesh_3 does in parallel: it took 0.6 s
+  // of a 4.5 s run, and to_tet_mesh takes only the vertices the complex uses.
   start = Clock::now();
   report(run.progress, "output", 0.0);
   to_tet_mesh(c3t3, run, patch_of_cgal, offset, result);
