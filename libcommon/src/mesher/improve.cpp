@@ -151,18 +151,38 @@ class Improver {
       surface_faces_.insert(FaceKey(t[0], t[1], t[2]));
       for (int i = 0; i < 3; ++i) surface_edges_.insert(edge_key(t[i], t[(i + 1) % 3]));
     }
-    std::unordered_map<FaceKey, std::pair<int, int>, FaceHash> face_use;  // uses, ref (-1: two refs)
-    for (std::uint32_t t = 0; t < tets_.size(); ++t)
-      for (int i = 0; i < 4; ++i) {
+    // Each face is counted at its smallest vertex, among that vertex's
+    // tetrahedra (a hash map of all faces took 0.6 s at 250k tetrahedra).
+    struct FaceUse {
+      std::uint32_t b, c;  // the face's other two vertices, b < c
+      int ref;
+      bool operator<(const FaceUse& o) const { return b != o.b ? b < o.b : c != o.c ? c < o.c : ref < o.ref; }
+    };
+    std::vector<FaceUse> uses;
+    for (std::uint32_t a = 0; a < n; ++a) {
+      uses.clear();
+      for (std::uint32_t t : incident_[a]) {
         const Tetrahedron& k = tets_[t];
-        auto [it, inserted] = face_use.emplace(FaceKey(k[(i + 1) & 3], k[(i + 2) & 3], k[(i + 3) & 3]),
-                                               std::make_pair(0, refs_[t]));
-        ++it->second.first;
-        if (it->second.second != refs_[t]) it->second.second = -1;
+        for (int i = 0; i < 4; ++i) {
+          std::uint32_t b = k[(i + 1) & 3], c = k[(i + 2) & 3], d = k[(i + 3) & 3];
+          if (b != a && c != a && d != a) continue;  // the face opposite a
+          if (b == a) b = d;
+          else if (c == a) c = d;
+          if (b > c) std::swap(b, c);
+          if (b > a) uses.push_back({b, c, refs_[t]});
+        }
       }
-    for (const auto& [face, use] : face_use)
-      if ((use.first == 1 || use.second == -1) && !surface_faces_.count(face))
-        for (std::uint32_t v : face.v) freedom_[v] = Freedom::fixed;
+      std::sort(uses.begin(), uses.end());
+      for (std::size_t i = 0; i < uses.size();) {
+        std::size_t j = i + 1;
+        while (j < uses.size() && uses[j].b == uses[i].b && uses[j].c == uses[i].c) ++j;
+        // Used once (the mesh's boundary) or by two strata (an interface): it must be a surface triangle.
+        const bool bounding = j - i == 1 || uses[i].ref != uses[j - 1].ref;
+        if (bounding && !surface_faces_.count(FaceKey(a, uses[i].b, uses[i].c)))
+          freedom_[a] = freedom_[uses[i].b] = freedom_[uses[i].c] = Freedom::fixed;
+        i = j;
+      }
+    }
 
     // Curves first: a vertex on a curve moves only along a straight one.
     std::vector<std::vector<std::size_t>> curve_edges(n);
