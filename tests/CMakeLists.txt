@@ -23,5 +23,7 @@ endforeach()
 target_compile_definitions(geotet_unit_tests PRIVATE GEOTET_MAKE_TESTDATA="$<TARGET_FILE:geotet-make-testdata>")
 add_dependencies(geotet_unit_tests geotet-make-testdata)
 target_link_libraries(geotet_unit_tests PRIVATE geotet_mesher)
+# The mesher's internal pieces that have unit tests of their own (mesher/voxel_locator.hpp).
+target_include_directories(geotet_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/libcommon/src)
 find_package(VTK COMPONENTS FiltersVerdict)
 target_link_libraries(geotet_unit_tests PRIVATE VTK::FiltersVerdict VTK::CommonDataModel)

@@ -51,6 +51,18 @@ expect_in err "stratum 'thin1' (2) is 2 thick"
 expect_in err "the requested facet distance 2 cannot resolve it; using 0.4"
 expect_not_in err "differs from the volume its surfaces enclose"
 expect_in err "'thin2': volume"
+expect_in err "voxel locator: "
+# The voxel grid answers CGAL's queries with CGAL's own answers: without it, and
+# with a coarse one, the same bytes (faulted: thin layers, a fault ending inside
+# a stratum; hardcorner: two faults at 1 degree).
+GEOTET_VOXELS=0 run 0 geo-mesh --threads 1 --cell-size 20 --facet-distance 2 "$TESTDATA/faulted.gtc" -o faulted-novoxels.mesh
+cmp -s faulted.mesh faulted-novoxels.mesh || fail "the voxel grid changed the faulted mesh"
+for voxels in 0 20000; do
+  GEOTET_VOXELS=$voxels run 0 geo-mesh --threads 1 "$TESTDATA/hardcorner.gtc" -o hardcorner-$voxels.mesh
+done
+run 0 geo-mesh --threads 1 "$TESTDATA/hardcorner.gtc" -o hardcorner-default.mesh
+cmp -s hardcorner-0.mesh hardcorner-default.mesh || fail "the voxel grid changed the hardcorner mesh"
+cmp -s hardcorner-0.mesh hardcorner-20000.mesh || fail "a coarse voxel grid changed the hardcorner mesh"
 run 1 geo-mesh --strict-sizes --threads 1 --cell-size 20 --facet-distance 2 "$TESTDATA/faulted.gtc" -o strict.mesh
 expect_in err "geo-mesh: error: stratum 'thin1' (2): "
 expect_in err "--strict-sizes"

@@ -23,6 +23,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
+#include <cstdlib>
 #include <thread>
 #include <type_traits>
 #include <unordered_map>
@@ -30,6 +32,7 @@
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
 #include "mesh_cgal.hpp"
+#include "voxel_locator.hpp"
 
 namespace geotet::detail {
 
@@ -37,7 +40,91 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Polyhedron = CGAL::Surface_mesh<K::Point_3>;
-using Domain = CGAL::Polyhedral_complex_mesh_domain_3<K, Polyhedron>;
+using CgalDomain = CGAL::Polyhedral_complex_mesh_domain_3<K, Polyhedron>;
+
+// CGAL's domain, with its queries answered from a voxel grid away from the
+// surfaces (voxel_locator.hpp) and from CGAL's AABB trees near them: the
+// subdomain of a point (a ray shot through all the triangles, for every new
+// cell of the refinement) and the intersection of a facet's dual with the
+// surfaces. The mesher's templates call the *_object() functions on this
+// type, so these hide the base's. The answers are CGAL's own: the mesh is
+// the same, byte for byte (one thread); measured: the refinement of RING A2
+// in 0.3 times the time, of the faulted testdata model in 0.85 times.
+class Domain : public CgalDomain {
+ public:
+  using CgalDomain::CgalDomain;
+
+  struct Is_in_domain {
+    const Domain& domain;
+    Subdomain operator()(const Point_3& p) const {
+      if (domain.locator_) {
+        const int s = domain.locator_->subdomain(p.x(), p.y(), p.z());
+        if (s != VoxelLocator::kUnknown) return s == 0 ? Subdomain() : Subdomain(s);
+      }
+      return domain.CgalDomain::is_in_domain_object()(p);
+    }
+  };
+  Is_in_domain is_in_domain_object() const { return Is_in_domain{*this}; }
+
+  // Where (or whether) the dual of a facet meets a surface: most duals of
+  // the refinement's facets are short segments in voxels that meet no
+  // triangle, where the AABB tree's traversal would find nothing too. CGAL
+  // names these functor types (MD::Construct_intersection), so they are
+  // types of this class; its 5.5 refinement calls only construct_intersection,
+  // its optimisers both.
+  template <class Result, class CgalFunctor>
+  struct NothingInClearVoxels {
+    const Domain& domain;
+    CgalFunctor cgal;
+    template <class Query>
+    Result operator()(const Query& q) const {
+      if constexpr (std::is_same_v<Query, Segment_3>)
+        if (domain.segment_is_clear(q)) return Result();
+      return cgal(q);
+    }
+  };
+  using Construct_intersection = NothingInClearVoxels<Intersection, CgalDomain::Construct_intersection>;
+  using Do_intersect_surface = NothingInClearVoxels<Surface_patch, CgalDomain::Do_intersect_surface>;
+  Construct_intersection construct_intersection_object() const {
+    return {*this, CgalDomain::construct_intersection_object()};
+  }
+  Do_intersect_surface do_intersect_surface_object() const {
+    return {*this, CgalDomain::do_intersect_surface_object()};
+  }
+
+  // After detect_features (which renumbers the patches the rays find).
+  void build_locator(std::size_t max_voxels) {
+    std::vector<std::array<geotet::Point, 3>> triangles;
+    for (const Polyhedron& poly : polyhedra())
+      for (auto f : faces(poly)) {
+        std::array<geotet::Point, 3> t;
+        int i = 0;
+        for (auto v : vertices_around_face(halfedge(f, poly), poly)) {
+          const K::Point_3& p = poly.point(v);
+          if (i < 3) t[i] = Point{p.x(), p.y(), p.z()};
+          ++i;
+        }
+        if (i == 3) triangles.push_back(t);
+      }
+    const auto box = bounding_aabb_tree_ptr()->bbox();
+    const auto classify = [this](const geotet::Point& p) {
+      const Subdomain s = CgalDomain::is_in_domain_object()(K::Point_3(p[0], p[1], p[2]));
+      return s ? static_cast<int>(*s) : 0;
+    };
+    locator_ = std::make_unique<VoxelLocator>(triangles, Point{box.xmin(), box.ymin(), box.zmin()},
+                                              Point{box.xmax(), box.ymax(), box.zmax()}, max_voxels, classify);
+  }
+  const VoxelLocator* locator() const { return locator_.get(); }
+
+ private:
+  bool segment_is_clear(const Segment_3& s) const {
+    const auto& a = s.source();
+    const auto& b = s.target();
+    return locator_ &&
+           locator_->box_is_clear(geotet::Point{a.x(), a.y(), a.z()}, geotet::Point{b.x(), b.y(), b.z()});
+  }
+  std::unique_ptr<const VoxelLocator> locator_;
+};
 using Index = Domain::Index;
 // With int subdomain, patch, curve and corner indices, CGAL's Index is a plain
 // int and the dimension passed to the sizing functors tells what it indexes.
@@ -142,6 +229,21 @@ Point round_offset(const SurfaceComplex& complex) {
     if (std::abs(centre) > diagonal) offset[k] = std::floor(lo[k] / unit) * unit;
   }
   return offset;
+}
+
+// Voxels of the grid that answers CGAL's queries away from the surfaces
+// (voxel_locator.hpp): 500 per input triangle, between 1 and 8 million (2 to
+// 16 MB). The AABB tree's queries cost more with more triangles, and so does a
+// coarse grid's miss: measured on RING A2 (16k triangles), 8 million voxels
+// took its refinement from 32 to 8.5 s and 1 million to 15 s; on the faulted
+// testdata model (3k triangles) 1 and 8 million gave the same 3.4 s.
+// GEOTET_VOXELS=N sets the count (0: no grid), for benchmarks.
+std::size_t voxel_budget(const SurfaceComplex& complex) {
+  if (const char* env = std::getenv("GEOTET_VOXELS")) return std::strtoull(env, nullptr, 10);
+  std::size_t triangles = 0;
+  for (const Surface& s : complex.surfaces)
+    for (const Part& p : s.parts) triangles += p.triangles.size();
+  return std::clamp<std::size_t>(500 * triangles, 1000000, 8000000);
 }
 
 Polyhedron build_patch(const SurfaceComplex& complex, const PatchSource& source, const Point& offset) {
@@ -504,6 +606,15 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   Domain domain(polyhedra.begin(), polyhedra.end(), pairs.begin(), pairs.end(), &random);
   polyhedra.clear();
   domain.detect_features(run.options.feature_angle);  // also protects borders; renumbers patches
+  {
+    const auto t0 = Clock::now();
+    const std::size_t voxels = voxel_budget(run.complex);
+    if (voxels > 0) domain.build_locator(voxels);
+    if (run.note && domain.locator())
+      run.note("voxel locator: " + std::to_string(domain.locator()->voxels()) + " voxels, " +
+               std::to_string(domain.locator()->clear_voxels()) + " clear of every surface, " +
+               std::to_string(domain.locator()->pieces()) + " pieces, " + format_number(seconds_since(t0)) + " s");
+  }
 
   // CGAL patch id -> our patch (detect_features split patches at sharp edges).
   std::vector<std::size_t> patch_of_cgal;

@@ -1,0 +1,158 @@
+#include "voxel_locator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "geotet/geometry.hpp"
+
+namespace geotet::detail {
+
+namespace {
+
+constexpr int kUnvisited = INT_MIN + 1;  // clear, not yet reached by the flood fill
+
+}  // namespace
+
+VoxelLocator::VoxelLocator(const std::vector<std::array<Point, 3>>& triangles, const Point& lo, const Point& hi,
+                           std::size_t max_voxels, const std::function<int(const Point&)>& classify)
+    : lo_(lo) {
+  double extent = 0, volume = 1;
+  for (int k = 0; k < 3; ++k) extent = std::max(extent, hi[k] - lo[k]);
+  if (!(extent > 0) || max_voxels == 0) return;
+  for (int k = 0; k < 3; ++k) volume *= std::max(hi[k] - lo[k], extent * 1e-3);
+  step_ = std::cbrt(volume / static_cast<double>(max_voxels));
+  inverse_step_ = 1 / step_;
+  for (int k = 0; k < 3; ++k) n_[k] = std::max(1, static_cast<int>(std::ceil((hi[k] - lo[k]) / step_)));
+  // Marks, then provisional piece ids, in ints; the grid keeps 16-bit labels.
+  std::vector<int> work(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], kUnvisited);
+
+  // Grown by far more than the rounding of a point's voxel index, so that a
+  // point assigned to a clear voxel is inside a box that meets no triangle.
+  const double grow = 1e-6 * step_;
+  // Each triangle marks the voxels of its bounding box that its plane meets
+  // (a few more than the triangle meets: marking too many is safe; on RING A2
+  // the exact triangle-box test cleared 0.04 percent more voxels and took
+  // three times as long): per column along the axis nearest the normal, the
+  // voxels between the plane's lowest and highest points over the column.
+  for (const auto& t : triangles) {
+    std::array<int, 3> first{}, last{};
+    for (int k = 0; k < 3; ++k) {
+      const double a = std::min({t[0][k], t[1][k], t[2][k]}), b = std::max({t[0][k], t[1][k], t[2][k]});
+      first[k] = std::clamp(static_cast<int>(std::floor((a - grow - lo[k]) * inverse_step_)), 0, n_[k] - 1);
+      last[k] = std::clamp(static_cast<int>(std::floor((b + grow - lo[k]) * inverse_step_)), 0, n_[k] - 1);
+    }
+    const Point normal = cross(t[1] - t[0], t[2] - t[0]);
+    int d = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(normal[k]) > std::abs(normal[d])) d = k;
+    const int u = (d + 1) % 3, w = (d + 2) % 3;
+    if (!(std::abs(normal[d]) > 0)) {
+      // Degenerate (geo-validate reports it): all of its box, to be safe.
+      for (int k = first[2]; k <= last[2]; ++k)
+        for (int j = first[1]; j <= last[1]; ++j)
+          for (int i = first[0]; i <= last[0]; ++i) work[index(i, j, k)] = kUnknown;
+      continue;
+    }
+    // On the plane, x_d = (offset - n_u x_u - n_w x_w) / n_d.
+    const double offset = dot(normal, t[0]);
+    const double su = -normal[u] / normal[d], sw = -normal[w] / normal[d], s0 = offset / normal[d];
+    // Rounding of the plane's heights: relative to the coordinates, far below `grow`.
+    const double slack = grow + 1e-12 * (std::abs(s0) + step_);
+    std::array<int, 3> cell{};
+    for (int iu = first[u]; iu <= last[u]; ++iu)
+      for (int iw = first[w]; iw <= last[w]; ++iw) {
+        const double u0 = lo[u] + iu * step_ - grow, u1 = lo[u] + (iu + 1) * step_ + grow;
+        const double w0 = lo[w] + iw * step_ - grow, w1 = lo[w] + (iw + 1) * step_ + grow;
+        const double hu0 = su * u0, hu1 = su * u1, hw0 = sw * w0, hw1 = sw * w1;
+        const double bottom = s0 + std::min(hu0, hu1) + std::min(hw0, hw1) - slack;
+        const double top = s0 + std::max(hu0, hu1) + std::max(hw0, hw1) + slack;
+        const int k0 = std::max(first[d], static_cast<int>(std::floor((bottom - lo[d]) * inverse_step_)));
+        const int k1 = std::min(last[d], static_cast<int>(std::floor((top - lo[d]) * inverse_step_)));
+        cell[u] = iu, cell[w] = iw;
+        for (int k = k0; k <= k1; ++k) {
+          cell[d] = k;
+          work[index(cell[0], cell[1], cell[2])] = kUnknown;
+        }
+      }
+  }
+
+  // The connected pieces of the clear voxels (through faces), in two passes
+  // over the grid: provisional ids joined with union-find (a flood fill with
+  // a queue took four times as long), then one answer per piece, asked at the
+  // centre of its first voxel.
+  std::vector<int> parent;
+  const auto root = [&parent](int a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  const std::size_t row = static_cast<std::size_t>(n_[0]), layer = row * static_cast<std::size_t>(n_[1]);
+  std::size_t v = 0;
+  for (int k = 0; k < n_[2]; ++k)
+    for (int j = 0; j < n_[1]; ++j)
+      for (int i = 0; i < n_[0]; ++i, ++v) {
+        if (work[v] == kUnknown) continue;
+        int id = -1;
+        const auto join = [&](int other) {
+          if (other == kUnknown) return;
+          if (id < 0) {
+            id = root(other);
+            return;
+          }
+          const int a = root(other);
+          if (a != id) {
+            // The smaller id stays the root: the same pieces in the same order run after run.
+            if (a < id) {
+              parent[id] = a;
+              id = a;
+            } else {
+              parent[a] = id;
+            }
+          }
+        };
+        if (i > 0) join(work[v - 1]);
+        if (j > 0) join(work[v - row]);
+        if (k > 0) join(work[v - layer]);
+        if (id < 0) {
+          id = static_cast<int>(parent.size());
+          parent.push_back(id);
+        }
+        work[v] = id;
+      }
+  labels_.assign(work.size(), kNear);
+  std::vector<int> piece_label(parent.size(), kUnvisited);
+  v = 0;
+  for (int k = 0; k < n_[2]; ++k)
+    for (int j = 0; j < n_[1]; ++j)
+      for (int i = 0; i < n_[0]; ++i, ++v) {
+        if (work[v] == kUnknown) continue;
+        int& label = piece_label[root(work[v])];
+        if (label == kUnvisited) {
+          label = classify(Point{lo_[0] + (i + 0.5) * step_, lo_[1] + (j + 0.5) * step_, lo_[2] + (k + 0.5) * step_});
+          if (label < 0 || label > INT16_MAX) label = kNear;  // not representable: such a piece asks the domain
+          ++pieces_;
+        }
+        if (label == kNear) continue;
+        labels_[v] = static_cast<std::int16_t>(label);
+        ++clear_;
+      }
+}
+
+bool VoxelLocator::box_is_clear(const Point& a, const Point& b) const {
+  std::array<int, 3> first{}, last{};
+  std::size_t count = 1;
+  for (int k = 0; k < 3; ++k) {
+    const double fa = (std::min(a[k], b[k]) - lo_[k]) * inverse_step_;
+    const double fb = (std::max(a[k], b[k]) - lo_[k]) * inverse_step_;
+    if (!(fa >= 0 && fb < n_[k])) return false;  // also NaN
+    first[k] = static_cast<int>(fa), last[k] = static_cast<int>(fb);
+    count *= static_cast<std::size_t>(last[k] - first[k] + 1);
+  }
+  if (count > kMaxBoxVoxels) return false;
+  for (int k = first[2]; k <= last[2]; ++k)
+    for (int j = first[1]; j <= last[1]; ++j)
+      for (int i = first[0]; i <= last[0]; ++i)
+        if (labels_[index(i, j, k)] == kNear) return false;
+  return true;
+}
+
+}  // namespace geotet::detail
