@@ -148,7 +148,20 @@ struct StratumThickness {
   std::size_t samples = 0;
 };
 constexpr double kThicknessPercentile = 0.10;
+// One thickness sample: a ray from a point of a part, along its normal into
+// the stratum on that side, to the next surface.
+struct ThicknessSample {
+  int stratum;
+  std::uint32_t surface, part;  // where the ray starts
+  Point from;
+  double distance, weight;      // weight: the area the sample stands for
+  std::size_t hit;              // the triangle it ends on (SurfaceIndex order)
+};
+// The samples of every part's sides (the rays that hit a surface).
+std::vector<ThicknessSample> thickness_samples(const SurfaceComplex& complex, const SurfaceIndex& index);
 // Per subdomain id 1..max (index 0 unused).
+std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex,
+                                               const std::vector<ThicknessSample>& samples);
 std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, const SurfaceIndex& index);
 
 // Where each CGAL patch comes from: one patch per part of the complex.
@@ -178,7 +191,8 @@ struct SizingPlan {
 // whole strata, does not see), where the mesh cannot separate the two
 // surfaces: a warning per stratum and pair of surfaces where such thickness
 // samples make at least 1 percent of its boundary.
-std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index, const SizingPlan& plan);
+std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index,
+                                     const std::vector<ThicknessSample>& samples, const SizingPlan& plan);
 
 // Throws RejectedError for unknown names, non-positive sizes and, with
 // strict_sizes, for a requested size that cannot resolve a stratum.

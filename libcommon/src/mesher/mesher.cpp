@@ -13,6 +13,8 @@
 
 #include <unistd.h>
 
+#include <tbb/global_control.h>
+
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
@@ -301,6 +303,11 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   if (!(options.max_memory >= 0 || options.max_memory == -1) || std::isnan(options.max_memory))
     throw Error("--max-memory", "must be 0 (none) or a size such as 4G");
 
+  // --threads bounds every parallel loop of the run, ours and CGAL's.
+  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
+                                        static_cast<std::size_t>(std::max(1, threads)));
+
   std::atomic<bool> stop{false};
   Watchdog watchdog(stop, options);
   const ProgressCallback tracked = [&](const ProgressEvent& event) {
@@ -319,7 +326,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   };
   report(progress, "thickness", 0.0);
   const SurfaceIndex index(complex);
-  result.sizing = plan_sizes(complex, options, measure_thickness(complex, index));
+  const std::vector<ThicknessSample> samples = thickness_samples(complex, index);
+  result.sizing = plan_sizes(complex, options, measure_thickness(complex, samples));
   const SizingPlan& plan = result.sizing;
   report(progress, "thickness", 1.0);
   record("thickness");
@@ -347,7 +355,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (warn) warn(m);
   for (const std::string& m : places.notes)
     if (note) note(m);
-  for (const std::string& m : thin_pieces(complex, index, plan))
+  for (const std::string& m : thin_pieces(complex, index, samples, plan))
     if (warn) warn(m);
 
   const std::vector<PatchSource> patches = patch_sources(complex);

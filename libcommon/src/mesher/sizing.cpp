@@ -7,6 +7,9 @@
 #include <map>
 #include <set>
 #include <tuple>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <sstream>
 
 #include "geotet/error.hpp"
@@ -129,23 +132,18 @@ std::vector<PatchSource> patch_sources(const SurfaceComplex& complex) {
   return patches;
 }
 
-namespace {
-
-// One thickness sample: a ray from a point of a part, along its normal into
-// the stratum on that side, to the next surface.
-struct ThicknessSample {
-  int stratum;
-  std::uint32_t surface, part;  // where the ray starts
-  Point from;
-  double distance, weight;      // weight: the area the sample stands for
-  std::size_t hit;              // the triangle it ends on (SurfaceIndex order)
-};
-
-// Calls `use` for every sample: about kSamplesPerPartSide per side of every
-// part, spread by area, at points of the R2 low-discrepancy sequence
-// (deterministic).
-template <class Use>
-void for_each_thickness_sample(const SurfaceComplex& complex, const SurfaceIndex& index, int max_id, const Use& use) {
+// About kSamplesPerPartSide per side of every part, spread by area, at
+// points of the R2 low-discrepancy sequence (deterministic); the rays are
+// shot in parallel (as many threads as TBB is allowed: --threads), each
+// into its own slot, so the samples and their order do not depend on it.
+std::vector<ThicknessSample> thickness_samples(const SurfaceComplex& complex, const SurfaceIndex& index) {
+  const int max_id = max_subdomain_id(complex);
+  struct Ray {
+    ThicknessSample sample;
+    Point direction;
+    std::size_t from_triangle;  // SurfaceIndex order
+  };
+  std::vector<Ray> rays;
   const double g = 1.32471795724474602596;
   const double a1 = 1 / g, a2 = 1 / (g * g);
   std::uint64_t sequence = 0;
@@ -178,8 +176,7 @@ void for_each_thickness_sample(const SurfaceComplex& complex, const SurfaceIndex
               double v = std::fmod(0.5 + a2 * static_cast<double>(sequence), 1.0);
               if (u + v > 1) u = 1 - u, v = 1 - v;
               const Point q = a + u * (b - a) + v * (c - a);
-              if (auto hit = index.first_hit(q, dir, base + i))
-                use(ThicknessSample{id, si, pi, q, hit->distance, per_sample, hit->triangle});
+              rays.push_back({ThicknessSample{id, si, pi, q, 0, per_sample, 0}, dir, base + i});
             }
           }
         }
@@ -187,19 +184,34 @@ void for_each_thickness_sample(const SurfaceComplex& complex, const SurfaceIndex
       base += part.triangles.size();
     }
   }
+  std::vector<char> hit(rays.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      if (auto h = index.first_hit(rays[i].sample.from, rays[i].direction, rays[i].from_triangle)) {
+        rays[i].sample.distance = h->distance;
+        rays[i].sample.hit = h->triangle;
+        hit[i] = 1;
+      }
+  });
+  std::vector<ThicknessSample> samples;
+  samples.reserve(rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    if (hit[i]) samples.push_back(rays[i].sample);
+  return samples;
 }
 
-}  // namespace
-
 std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, const SurfaceIndex& index) {
+  return measure_thickness(complex, thickness_samples(complex, index));
+}
+
+std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex,
+                                               const std::vector<ThicknessSample>& all) {
   const int n = max_subdomain_id(complex);
   struct Sample {
     double distance, weight;
   };
   std::vector<std::vector<Sample>> samples(static_cast<std::size_t>(n) + 1);
-  for_each_thickness_sample(complex, index, n, [&](const ThicknessSample& t) {
-    samples[t.stratum].push_back({t.distance, t.weight});
-  });
+  for (const ThicknessSample& t : all) samples[t.stratum].push_back({t.distance, t.weight});
   std::vector<StratumThickness> result(static_cast<std::size_t>(n) + 1);
   for (int id = 1; id <= n; ++id) {
     std::vector<Sample>& s = samples[id];
@@ -346,7 +358,8 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
   return plan;
 }
 
-std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index, const SizingPlan& plan) {
+std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index,
+                                     const std::vector<ThicknessSample>& samples, const SizingPlan& plan) {
   const int n = max_subdomain_id(complex);
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> patch_of;
   const std::vector<PatchSource> patches = patch_sources(complex);
@@ -361,17 +374,17 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
   };
   std::map<std::tuple<int, std::uint32_t, std::uint32_t>, Group> groups;  // stratum, two surfaces
   std::vector<double> stratum_area(static_cast<std::size_t>(n) + 1, 0);
-  for_each_thickness_sample(complex, index, n, [&](const ThicknessSample& t) {
+  for (const ThicknessSample& t : samples) {
     stratum_area[t.stratum] += t.weight;
     const auto patch = patch_of.find({t.surface, t.part});
-    if (patch == patch_of.end()) return;
+    if (patch == patch_of.end()) continue;
     const double facet_distance = plan.patch_facet_distance[patch->second];
-    if (t.distance >= facet_distance) return;  // the mesh can tell the two surfaces apart
+    if (t.distance >= facet_distance) continue;  // the mesh can tell the two surfaces apart
     const std::uint32_t other = index.triangles()[t.hit].surface;
     Group& g = groups[{t.stratum, std::min(t.surface, other), std::max(t.surface, other)}];
     g.thin.push_back({t.distance, t.weight, facet_distance, t.from});
     g.thin_area += t.weight;
-  });
+  }
   std::vector<std::string> messages;
   for (auto& [key, g] : groups) {
     const auto& [id, a, b] = key;
