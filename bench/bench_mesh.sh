@@ -9,8 +9,10 @@
 # tetrahedra under 10 degrees, and the worst stratum volume error (each
 # stratum's error below the table).
 #
-#   bash bench/bench_mesh.sh [BIN_DIR] [SOURCE_DIR] [CELL_SIZE]
+#   [REPEAT=N] bash bench/bench_mesh.sh [BIN_DIR] [SOURCE_DIR] [CELL_SIZE]
 #
+# Each geo-mesh configuration but the paper's runs REPEAT times (default 3)
+# and the fastest run is shown; TetGen runs once.
 # BIN_DIR defaults to build/bin, SOURCE_DIR to this checkout, CELL_SIZE to 2.2
 # (m, in the 100 x 80 x 60 m box). Timings vary by about 40 percent from run to
 # run on shared machines; never assert on them.
@@ -27,10 +29,15 @@ trap 'rm -rf "$WORK"' EXIT
 
 . "$here/bench/lib_mesh.sh"
 
-echo "geo-mesh on $(basename "$MODEL"), cell size $SIZE, $(nproc) cores"
+REPEAT=${REPEAT:-3}
+echo "geo-mesh on $(basename "$MODEL"), cell size $SIZE, $(nproc) cores, fastest of $REPEAT runs (the paper's: one)"
 run default2 --threads 2
 run default1 --threads 1
-run paper1 --paper --threads 1
+# Without the voxel grid that answers CGAL's queries away from the surfaces (the same mesh).
+GEOTET_VOXELS=0 run novoxels1 --threads 1
+REPEAT=1 run paper1 --paper --threads 1
+# The paper's settings with CGAL's own queries (no voxel grid): the paper's method as published.
+GEOTET_VOXELS=0 REPEAT=1 run paper1cgal --paper --threads 1
 # run's --cell-size SIZE comes first; geo-mesh keeps the last plain --cell-size.
 run graded1 --threads 1 --cell-size "$(awk -v s="$SIZE" 'BEGIN { print 3 * s }')" --facet-size "$SIZE" --grade 0.3
 
@@ -42,13 +49,21 @@ if command -v tetgen >/dev/null && command -v python3 >/dev/null; then
   tets=$(awk '/tetrahedra, .* triangles, .* feature edges in/ { print $4 }' "$WORK/default1.err")
   bound=$(awk -v v="$volume" -v n="$tets" 'BEGIN { printf "%.6g", v / n }')
   python3 "$here/bench/tetgen_compare.py" poly "$MODEL" "$WORK/tg.poly"
-  start=$(date +%s.%N)
-  if $have_time; then
-    /usr/bin/time -v -o "$WORK/tg.time" tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"
-  else
-    tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"; : >"$WORK/tg.time"
-  fi
-  end=$(date +%s.%N)
+  best=""
+  for ((i = 0; i < REPEAT; i++)); do  # the fastest of REPEAT runs, as for geo-mesh
+    t0=$(date +%s.%N)
+    if $have_time; then
+      /usr/bin/time -v -o "$WORK/tg.time.try" tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"
+    else
+      tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"; : >"$WORK/tg.time.try"
+    fi
+    t1=$(date +%s.%N)
+    if [ -z "$best" ] || awk -v a="$t0" -v b="$t1" -v best="$best" 'BEGIN { exit !(b - a < best) }'; then
+      best=$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')
+      start=$t0 end=$t1
+      mv "$WORK/tg.time.try" "$WORK/tg.time"
+    fi
+  done
   read -r t_tets t_lo t_hi t_under t_worst < <(python3 "$here/bench/tetgen_compare.py" report "$WORK/tg.1.node" \
     "$WORK/tg.1.ele" "${MODEL%.gtc}.volumes")
   peak=$(awk '/Maximum resident set size/ { printf "%.0f MB", $NF / 1024 }' "$WORK/tg.time")
@@ -61,10 +76,12 @@ echo
 header
 row default2 "defaults, --threads 2"
 row default1 "defaults, --threads 1"
+row novoxels1 "defaults, no voxel grid, --threads 1"
 row paper1 "--paper --threads 1"
+row paper1cgal "--paper, no voxel grid, --threads 1"
 row graded1 "graded 3x..1x SIZE, --threads 1"
 [ -n "$tetgen_row" ] && echo "$tetgen_row" || echo "(tetgen not installed: apt-get install tetgen)"
 echo
-volume_errors default2 default1 paper1 graded1
+volume_errors default2 default1 novoxels1 paper1 paper1cgal graded1
 echo
-phases default2 default1 paper1 graded1
+phases default2 default1 novoxels1 paper1 paper1cgal graded1

@@ -10,13 +10,17 @@
 #   bash bench/bench_ring.sh [BIN_DIR] [DATA_DIR]
 #
 # BIN_DIR defaults to build/bin, DATA_DIR to ../shared/data beside this
-# checkout. The paper's settings take minutes on A2. Timings vary by about 40
+# checkout. Also the defaults with two threads and without the voxel grid
+# (GEOTET_VOXELS=0: the same mesh, CGAL's AABB trees answer every query).
+# The paper's settings take many minutes on A2: PAPER=0 leaves them out. Timings vary by about 40
 # percent from run to run on shared machines; never assert on them.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${1:-$here/build/bin}
 DATA=${2:-$here/../shared/data}
 SIZE=""
+PAPER=${PAPER:-1}
+REPEAT=${REPEAT:-3}  # the fastest of REPEAT runs of each configuration but the paper's (lib_mesh.sh)
 [ -x "$BIN/geo-mesh" ] || { echo "no $BIN/geo-mesh; build it first" >&2; exit 2; }
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/geotet-bench-ring.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
@@ -30,10 +34,16 @@ for model in A1 A2; do
     continue
   fi
   run "${model}_default" --threads 1
-  run "${model}_paper" --threads 1 --paper
+  run "${model}_threads2" --threads 2
+  GEOTET_VOXELS=0 run "${model}_novoxels" --threads 1
+  names+=("${model}_default" "${model}_threads2" "${model}_novoxels")
+  if [ "$PAPER" != 0 ]; then
+    REPEAT=1 run "${model}_paper" --threads 1 --paper
+    names+=("${model}_paper")
+  fi
   # The defaults with CGAL's optimisers only (no sliver removal of ours): what CGAL alone reaches.
   run "${model}_cgal" --threads 1 --no-improve
-  names+=("${model}_default" "${model}_paper" "${model}_cgal")
+  names+=("${model}_cgal")
 done
 [ ${#names[@]} -gt 0 ] || exit 0
 echo "geo-mesh on RING models A1 and A2, default sizes, one thread, $(nproc) cores"
@@ -42,6 +52,8 @@ header
 for name in "${names[@]}"; do
   case $name in
     *_default) label="${name%%_*} defaults" ;;
+    *_threads2) label="${name%%_*} defaults --threads 2" ;;
+    *_novoxels) label="${name%%_*} defaults, no voxel grid" ;;
     *_paper) label="${name%%_*} --paper" ;;
     *_cgal) label="${name%%_*} defaults --no-improve" ;;
   esac

@@ -6,22 +6,32 @@ have_time=false
 [ -x /usr/bin/time ] && /usr/bin/time -v true >/dev/null 2>&1 && have_time=true
 
 # run NAME ARGS...: meshes $MODEL, leaves geo-mesh's messages in $WORK/NAME.err
-# and /usr/bin/time's in $WORK/NAME.time.
+# and /usr/bin/time's in $WORK/NAME.time. With REPEAT=N, N runs and the
+# fastest kept: on a shared machine the fastest of a few runs is the least
+# disturbed one (the runs of one configuration write the same mesh).
 run() {
   local name=$1; shift
-  local start end
+  local start end best="" i
   local size=()
   [ -n "${SIZE:-}" ] && size=(--cell-size "$SIZE")
-  start=$(date +%s.%N)
-  if $have_time; then
-    /usr/bin/time -v -o "$WORK/$name.time" "$BIN/geo-mesh" -v "${size[@]}" "$@" "$MODEL" \
-      -o "$WORK/$name.mesh" 2>"$WORK/$name.err" || true
-  else
-    "$BIN/geo-mesh" -v "${size[@]}" "$@" "$MODEL" -o "$WORK/$name.mesh" 2>"$WORK/$name.err" || true
-    : >"$WORK/$name.time"
-  fi
-  end=$(date +%s.%N)
-  echo "$start $end" >"$WORK/$name.wall"
+  for ((i = 0; i < ${REPEAT:-1}; i++)); do
+    start=$(date +%s.%N)
+    if $have_time; then
+      /usr/bin/time -v -o "$WORK/$name.time.try" "$BIN/geo-mesh" -v "${size[@]}" "$@" "$MODEL" \
+        -o "$WORK/$name.mesh" 2>"$WORK/$name.err.try" || true
+    else
+      "$BIN/geo-mesh" -v "${size[@]}" "$@" "$MODEL" -o "$WORK/$name.mesh" 2>"$WORK/$name.err.try" || true
+      : >"$WORK/$name.time.try"
+    fi
+    end=$(date +%s.%N)
+    if [ -z "$best" ] || awk -v a="$start" -v b="$end" -v best="$best" 'BEGIN { exit !(b - a < best) }'; then
+      best=$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')
+      echo "$start $end" >"$WORK/$name.wall"
+      mv "$WORK/$name.err.try" "$WORK/$name.err"
+      mv "$WORK/$name.time.try" "$WORK/$name.time"
+    fi
+  done
+  rm -f "$WORK/$name.err.try" "$WORK/$name.time.try"
 }
 
 # The table's header and one row per run (a failed run shows its error).

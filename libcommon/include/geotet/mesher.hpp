@@ -73,8 +73,10 @@ struct MeshOptions {
   bool improve = true;
   ImproveOptions improvement;
 
-  // 1 by default: the sequential mesher is deterministic, and two threads are
-  // only 1.1 times faster (refinement 1.24 times; measured on 250k tetrahedra).
+  // 1 by default: the sequential mesher is deterministic. Two threads are 1.79
+  // times faster (faulted at 250k tetrahedra, bench/results/mesh-2026-12-13-s4.md;
+  // 1.1 times before the voxel grid and the output fixes of session 4), their
+  // output differs run to run and CGAL's parallel exuder is skipped.
   // CGAL 5.5's parallel mesher, whose exuder is skipped, leaves flat
   // tetrahedra on planar surfaces; the sliver removal fixes them since it
   // orders an edge's ring without trusting a flat tetrahedron's orientation
