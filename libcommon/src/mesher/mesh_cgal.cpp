@@ -21,10 +21,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <memory>
-#include <cstdlib>
 #include <thread>
 #include <type_traits>
 #include <unordered_map>
@@ -48,8 +48,9 @@ using CgalDomain = CGAL::Polyhedral_complex_mesh_domain_3<K, Polyhedron>;
 // cell of the refinement) and the intersection of a facet's dual with the
 // surfaces. The mesher's templates call the *_object() functions on this
 // type, so these hide the base's. The answers are CGAL's own: the mesh is
-// the same, byte for byte (one thread); measured: the refinement of RING A2
-// in 0.3 times the time, of the faulted testdata model in 0.85 times.
+// the same, byte for byte (one thread); measured (bench/results/*-s4.md):
+// the refinement of RING A1 in 0.33 times the time, A2 0.45, the faulted
+// testdata model 0.76.
 class Domain : public CgalDomain {
  public:
   using CgalDomain::CgalDomain;
@@ -101,7 +102,7 @@ class Domain : public CgalDomain {
         int i = 0;
         for (auto v : vertices_around_face(halfedge(f, poly), poly)) {
           const K::Point_3& p = poly.point(v);
-          if (i < 3) t[i] = Point{p.x(), p.y(), p.z()};
+          if (i < 3) t[i] = geotet::Point{p.x(), p.y(), p.z()};
           ++i;
         }
         if (i == 3) triangles.push_back(t);
@@ -111,8 +112,9 @@ class Domain : public CgalDomain {
       const Subdomain s = CgalDomain::is_in_domain_object()(K::Point_3(p[0], p[1], p[2]));
       return s ? static_cast<int>(*s) : 0;
     };
-    locator_ = std::make_unique<VoxelLocator>(triangles, Point{box.xmin(), box.ymin(), box.zmin()},
-                                              Point{box.xmax(), box.ymax(), box.zmax()}, max_voxels, classify);
+    locator_ = std::make_unique<VoxelLocator>(triangles, geotet::Point{box.xmin(), box.ymin(), box.zmin()},
+                                              geotet::Point{box.xmax(), box.ymax(), box.zmax()}, max_voxels,
+                                              classify);
   }
   const VoxelLocator* locator() const { return locator_.get(); }
 
@@ -234,9 +236,10 @@ Point round_offset(const SurfaceComplex& complex) {
 // Voxels of the grid that answers CGAL's queries away from the surfaces
 // (voxel_locator.hpp): 500 per input triangle, between 1 and 8 million (2 to
 // 16 MB). The AABB tree's queries cost more with more triangles, and so does a
-// coarse grid's miss: measured on RING A2 (16k triangles), 8 million voxels
-// took its refinement from 32 to 8.5 s and 1 million to 15 s; on the faulted
-// testdata model (3k triangles) 1 and 8 million gave the same 3.4 s.
+// coarse grid's miss: measured in single runs on RING A2 (16k triangles), 8
+// million voxels took its refinement from 32 to 8.5 s and 1 million to 15 s;
+// on the faulted testdata model (3k triangles) 1 and 8 million gave the same
+// 3.4 s.
 // GEOTET_VOXELS=N sets the count (0: no grid), for benchmarks.
 std::size_t voxel_budget(const SurfaceComplex& complex) {
   if (const char* env = std::getenv("GEOTET_VOXELS")) return std::strtoull(env, nullptr, 10);
