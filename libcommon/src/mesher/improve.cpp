@@ -11,6 +11,9 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
 
@@ -85,12 +88,10 @@ class Improver {
     ImproveReport report;
     report.min_dihedral_before = worst(&report.slivers_before);
     for (int pass = 0; pass < options_.max_passes; ++pass) {
+      const std::vector<double> q_all = qualities();
       std::vector<std::pair<double, std::uint32_t>> slivers;
       for (std::uint32_t t = 0; t < tets_.size(); ++t)
-        if (alive_[t]) {
-          const double q = quality(t);
-          if (q < options_.target_angle) slivers.emplace_back(q, t);
-        }
+        if (alive_[t] && q_all[t] < options_.target_angle) slivers.emplace_back(q_all[t], t);
       if (slivers.empty()) break;
       std::sort(slivers.begin(), slivers.end());
       ++report.passes;
@@ -127,14 +128,26 @@ class Improver {
     return min_dihedral_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
   }
 
+  // Every live tetrahedron's quality (180 for the dead), computed in parallel
+  // (each into its own slot: the same values with any number of threads).
+  std::vector<double> qualities() const {
+    std::vector<double> q(tets_.size(), 180);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets_.size(), 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t t = r.begin(); t != r.end(); ++t)
+                          if (alive_[t]) q[t] = quality(static_cast<std::uint32_t>(t));
+                      });
+    return q;
+  }
+
   double worst(std::size_t* below_target) const {
     double w = 180;
     *below_target = 0;
+    const std::vector<double> q = qualities();
     for (std::uint32_t t = 0; t < tets_.size(); ++t)
       if (alive_[t]) {
-        const double q = quality(t);
-        w = std::min(w, q);
-        *below_target += q < options_.target_angle;
+        w = std::min(w, q[t]);
+        *below_target += q[t] < options_.target_angle;
       }
     return w;
   }

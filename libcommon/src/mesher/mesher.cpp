@@ -2,6 +2,7 @@
 // external stop), then the CGAL part (mesh_cgal.cpp), then the self-check
 // that every stratum kept its volume.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -13,7 +14,9 @@
 
 #include <unistd.h>
 
+#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
@@ -407,13 +410,24 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
            ", by " + fixed(100 * v.relative_error, 2) + " percent; try a smaller --facet-distance on its surfaces");
   }
   result.min_dihedral = 180;
-  for (const Tetrahedron& t : result.mesh.tetrahedra) {
-    const auto& v = result.mesh.vertices;
-    const TetQuality q = tet_quality(v[t[0]], v[t[1]], v[t[2]], v[t[3]]);
-    result.min_dihedral = std::min(result.min_dihedral, q[Metric::min_dihedral]);
-    result.max_dihedral = std::max(result.max_dihedral, q[Metric::max_dihedral]);
-    result.below_10_degrees += q[Metric::min_dihedral] < 10;
-    if (q[Metric::min_dihedral] < 5) {
+  const auto& v = result.mesh.vertices;
+  const auto& tets = result.mesh.tetrahedra;
+  // The dihedral angles in parallel, each tetrahedron's into its own slot.
+  std::vector<std::array<double, 2>> angles(tets.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Tetrahedron& t = tets[i];
+      const TetQuality q = tet_quality(v[t[0]], v[t[1]], v[t[2]], v[t[3]]);
+      angles[i] = {q[Metric::min_dihedral], q[Metric::max_dihedral]};
+    }
+  });
+  for (std::size_t i = 0; i < tets.size(); ++i) {
+    const Tetrahedron& t = tets[i];
+    const auto [lowest, highest] = angles[i];
+    result.min_dihedral = std::min(result.min_dihedral, lowest);
+    result.max_dihedral = std::max(result.max_dihedral, highest);
+    result.below_10_degrees += lowest < 10;
+    if (lowest < 5) {
       ++result.below_5_degrees;
       result.below_5_at_hard_places += places.bounds_angles_at(0.25 * (v[t[0]] + v[t[1]] + v[t[2]] + v[t[3]]));
     }
