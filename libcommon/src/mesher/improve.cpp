@@ -485,7 +485,10 @@ class Improver {
     std::uint32_t e = 0;
     for (std::uint32_t v : tets_[other])
       if (v != a && v != b && v != c) e = v;
-    if (orient(a, b, c, d) < 0) std::swap(a, b);
+    // d above abc, e below: judged by the clearer of the two tetrahedra (a
+    // flat t, often the one to remove, has no reliable side of its own).
+    const double od = orient(a, b, c, d), oe = orient(a, b, c, e);
+    if (std::abs(od) >= std::abs(oe) ? od < 0 : oe > 0) std::swap(a, b);
     const std::array<Tetrahedron, 3> made{Tetrahedron{a, b, e, d}, Tetrahedron{b, c, e, d}, Tetrahedron{c, a, e, d}};
     double after = 180;
     for (const Tetrahedron& k : made)

@@ -31,6 +31,9 @@ using detail::format_number;
 
 namespace {
 
+// A tetrahedron whose smallest dihedral angle (degrees) is below this is flat.
+constexpr double kFlatDegrees = 1;
+
 // Resident memory of this process, in bytes (0 where /proc is missing).
 double resident_bytes() {
   std::ifstream statm("/proc/self/statm");
@@ -362,7 +365,10 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (warn) warn(m);
 
   const std::vector<PatchSource> patches = patch_sources(complex);
-  const detail::CgalRun run{complex, patches, plan, options, index, stop,
+  // CGAL's mesher, then the sliver removal, with `run_options` (the options,
+  // or the options with one thread when the parallel mesh is redone).
+  const auto mesh_and_improve = [&](const MeshOptions& run_options) {
+  const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
                             [&watchdog] { return watchdog.remaining(); }, tracked, note};
   try {
     const auto cgal_start = std::chrono::steady_clock::now();
@@ -397,6 +403,34 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     report(progress, "improve", 1.0, phase.outcome);
     if (note) note("improve: " + phase.outcome);
     result.phases.push_back(std::move(phase));
+  }
+  };
+  mesh_and_improve(options);
+  // CGAL's parallel mesher can leave a flat tetrahedron on a planar surface
+  // that no flip, edge removal or move of the sliver removal can take out
+  // (measured: 1 run in 12 of the faulted model at cell size 12, two threads:
+  // its four vertices on the fault, and both ways of removing its inner edge
+  // flat against a horizon). FLAC3D cannot use it; the sequential mesher does
+  // not make it. Such a mesh is made again with one thread.
+  if (options.threads != 1 && options.improve) {
+    std::size_t flat = 0;
+    const auto& v = result.mesh.vertices;
+    for (const Tetrahedron& t : result.mesh.tetrahedra)
+      if (min_dihedral_angle(v[t[0]], v[t[1]], v[t[2]], v[t[3]]) < kFlatDegrees &&
+          !places.bounds_angles_at(0.25 * (v[t[0]] + v[t[1]] + v[t[2]] + v[t[3]])))
+        ++flat;
+    if (flat > 0) {
+      if (warn)
+        warn("CGAL's parallel mesher left " + std::to_string(flat) + " flat tetrahedra (a dihedral angle under " +
+             fixed(kFlatDegrees, 0) + " degree) that the sliver removal cannot remove, away from any hard place; "
+             "meshing again with one thread");
+      MeshOptions sequential = options;
+      sequential.threads = 1;
+      result.mesh = TetMesh{};
+      result.flipped_tetrahedra = 0;
+      result.improvement = ImproveReport{};
+      mesh_and_improve(sequential);
+    }
   }
 
   // Self-check: every stratum keeps its volume.
