@@ -368,42 +368,42 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // CGAL's mesher, then the sliver removal, with `run_options` (the options,
   // or the options with one thread when the parallel mesh is redone).
   const auto mesh_and_improve = [&](const MeshOptions& run_options) {
-  const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
-                            [&watchdog] { return watchdog.remaining(); }, tracked, note};
-  try {
-    const auto cgal_start = std::chrono::steady_clock::now();
-    detail::run_cgal_mesher(run, result);
-    // What CGAL's phases do not count: building the domain's AABB trees and the conversion to our mesh.
-    double in_phases = 0;
-    for (const MeshPhase& p : result.phases)
-      if (p.name != "thickness" && p.name != "hard places") in_phases += p.seconds;
-    result.phases.push_back(
-        {"output", std::chrono::duration<double>(std::chrono::steady_clock::now() - cgal_start).count() - in_phases,
-         result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}});
-  } catch (const detail::MeshStopped& stopped) {
-    throw RejectedError("", "meshing stopped during " + stopped.phase + ": " +
-                                stop_explanation(stopped, watchdog, options, plan, places) + "; nothing was written");
-  }
-  if (result.mesh.tetrahedra.empty())
-    throw RejectedError("", "CGAL produced no tetrahedra; check that the strata are closed (geo-validate) and the "
-                            "pairs are right (geo-label)");
+    const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
+                              [&watchdog] { return watchdog.remaining(); }, tracked, note};
+    try {
+      const auto cgal_start = std::chrono::steady_clock::now();
+      detail::run_cgal_mesher(run, result);
+      // What CGAL's phases do not count: building the domain's AABB trees and the conversion to our mesh.
+      double in_phases = 0;
+      for (const MeshPhase& p : result.phases)
+        if (p.name != "thickness" && p.name != "hard places") in_phases += p.seconds;
+      result.phases.push_back(
+          {"output", std::chrono::duration<double>(std::chrono::steady_clock::now() - cgal_start).count() - in_phases,
+           result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}});
+    } catch (const detail::MeshStopped& stopped) {
+      throw RejectedError("", "meshing stopped during " + stopped.phase + ": " +
+                                  stop_explanation(stopped, watchdog, options, plan, places) + "; nothing was written");
+    }
+    if (result.mesh.tetrahedra.empty())
+      throw RejectedError("", "CGAL produced no tetrahedra; check that the strata are closed (geo-validate) and the "
+                              "pairs are right (geo-label)");
 
-  if (options.improve) {
-    const auto start = std::chrono::steady_clock::now();
-    report(progress, "improve", 0.0);
-    result.improvement = improve_mesh(result.mesh, &index, options.improvement);
-    const ImproveReport& r = result.improvement;
-    MeshPhase phase{"improve", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                    result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}};
-    phase.outcome = std::to_string(r.slivers_before) + " -> " + std::to_string(r.slivers_after) + " below " +
-                    fixed(options.improvement.target_angle, 1) + " deg, min " + fixed(r.min_dihedral_before, 2) +
-                    " -> " + fixed(r.min_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
-                    " edge removals, " + std::to_string(r.face_flips) + " face flips, " +
-                    std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) + " contractions, " + std::to_string(r.passes) + " passes)";
-    report(progress, "improve", 1.0, phase.outcome);
-    if (note) note("improve: " + phase.outcome);
-    result.phases.push_back(std::move(phase));
-  }
+    if (options.improve) {
+      const auto start = std::chrono::steady_clock::now();
+      report(progress, "improve", 0.0);
+      result.improvement = improve_mesh(result.mesh, &index, options.improvement);
+      const ImproveReport& r = result.improvement;
+      MeshPhase phase{"improve", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                      result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}};
+      phase.outcome = std::to_string(r.slivers_before) + " -> " + std::to_string(r.slivers_after) + " below " +
+                      fixed(options.improvement.target_angle, 1) + " deg, min " + fixed(r.min_dihedral_before, 2) +
+                      " -> " + fixed(r.min_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
+                      " edge removals, " + std::to_string(r.face_flips) + " face flips, " +
+                      std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) + " contractions, " + std::to_string(r.passes) + " passes)";
+      report(progress, "improve", 1.0, phase.outcome);
+      if (note) note("improve: " + phase.outcome);
+      result.phases.push_back(std::move(phase));
+    }
   };
   mesh_and_improve(options);
   // CGAL's parallel mesher can leave a flat tetrahedron on a planar surface
