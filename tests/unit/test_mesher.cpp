@@ -659,6 +659,77 @@ TEST(MeshImprove, RemovesAFlatTetrahedronOnAPlanarSurface) {
   for (const auto& [ref, volume] : volumes) EXPECT_NEAR(volumes_by_ref(m)[ref], volume, 1e-12) << ref;
 }
 
+// The flat tetrahedron CGAL's parallel mesher leaves sandwiched on a fault
+// (seen 1 run in 6 of the faulted model at 250k tetrahedra): abcd flat on
+// z = 0, its faces abc and acd the surface's triangles (diagonal ac, the
+// stratum below split the same way), its faces abd and bcd shared with the
+// stratum above, which is split along bd by a fan of eight tetrahedra, too
+// many around bd for an edge removal. Only moving the surface's diagonal to bd
+// takes it out: the stratum below is remade around bd, the surface stays in
+// its plane, facing the same way. The same flat tetrahedron on the mesh's
+// boundary (no stratum below) simply goes.
+TEST(MeshImprove, RemovesAFlatTetrahedronSandwichedOnASurface) {
+  for (const bool below_too : {true, false}) {
+    SCOPED_TRACE(below_too ? "on an interface" : "on the boundary");
+    TetMesh m;
+    m.vertices = {{-1, 0, 0}, {0, -1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, -1}};
+    const std::uint32_t a = 0, b = 1, c = 2, d = 3, e = 4;
+    auto add = [&](Tetrahedron t, int ref) {
+      const auto& v = m.vertices;
+      if (signed_volume(v[t[0]], v[t[1]], v[t[2]], v[t[3]]) < 0) std::swap(t[0], t[1]);
+      m.tetrahedra.push_back(t);
+      m.tetrahedron_refs.push_back(ref);
+    };
+    auto boundary = [&](std::uint32_t u, std::uint32_t v, std::uint32_t w) {
+      m.triangles.push_back({u, v, w});
+      m.triangle_refs.push_back(2);
+    };
+    add({a, b, c, d}, 1);  // flat
+    // Above: an arc of points from a over to c, a tetrahedron around bd per step.
+    std::vector<std::uint32_t> arc{a};
+    for (int i = 1; i < 8; ++i) {
+      const double angle = M_PI * (1 - i / 8.0);
+      m.vertices.push_back({std::cos(angle), 0, std::sin(angle)});
+      arc.push_back(static_cast<std::uint32_t>(m.vertices.size() - 1));
+    }
+    arc.push_back(c);
+    for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
+      add({b, d, arc[i], arc[i + 1]}, 1);
+      boundary(b, arc[i], arc[i + 1]);
+      boundary(d, arc[i], arc[i + 1]);
+    }
+    if (below_too) {
+      add({a, b, c, e}, 2);
+      add({a, c, d, e}, 2);
+      for (const auto& [u, w] : {std::pair{a, b}, {b, c}, {c, d}, {d, a}}) boundary(u, w, e);
+    }
+    m.triangles.push_back({a, b, c});  // the surface, facing up
+    m.triangles.push_back({a, c, d});
+    m.triangle_refs.push_back(1);
+    m.triangle_refs.push_back(1);
+    ASSERT_EQ(conformity_faults(m), 0u);
+    const auto volumes = volumes_by_ref(m);
+    const std::size_t triangles = m.triangles.size();
+
+    const ImproveReport r = improve_mesh(m, nullptr);
+    EXPECT_LT(r.min_dihedral_before, 0);
+    EXPECT_EQ(r.flat_on_surfaces, 1u);
+    EXPECT_GT(r.min_dihedral_after, 0);
+    EXPECT_EQ(m.tetrahedra.size(), below_too ? 10u : 8u);  // the fan, and two below around bd
+    EXPECT_EQ(conformity_faults(m), 0u);
+    for (const auto& [ref, volume] : volumes) EXPECT_NEAR(volumes_by_ref(m)[ref], volume, 1e-12) << ref;
+    ASSERT_EQ(m.triangles.size(), triangles);
+    std::set<std::set<std::uint32_t>> surface;
+    for (std::size_t i = 0; i < m.triangles.size(); ++i) {
+      if (m.triangle_refs[i] != 1) continue;
+      const Triangle& t = m.triangles[i];
+      surface.insert({t[0], t[1], t[2]});
+      EXPECT_GT(area_normal(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]])[2], 0) << "faces down";
+    }
+    EXPECT_EQ(surface, (std::set<std::set<std::uint32_t>>{{a, b, d}, {b, c, d}}));
+  }
+}
+
 // --grade: small tetrahedra at the surfaces growing to the stratum's size, so
 // fewer than a uniform mesh at the surfaces' size and more than the same sizes
 // without grading; the mesh passes every check.

@@ -31,6 +31,9 @@ constexpr double kFlatTolerance = 1e-9;
 constexpr int kSmoothingIterations = 8;
 constexpr std::size_t kMaxRing = 7;  // edge removal: the most tetrahedra around an edge
 constexpr double kMaxProjection = 0.25;
+// A tetrahedron counts as flat to rounding when six times its volume is at
+// most this times its longest edge cubed.
+constexpr double kFlatVolume = 1e-9;
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -106,6 +109,11 @@ class Improver {
           ++report.face_flips, ++changes;
           continue;
         }
+        // Last of the flips, as it changes a surface's triangles (in its plane).
+        if (try_edge_removals(t, true)) {
+          ++report.edge_removals, ++changes;
+          continue;
+        }
         const Tetrahedron tet = tets_[t];
         bool moved = false;
         for (std::uint32_t v : tet)
@@ -118,6 +126,7 @@ class Improver {
       if (changes == 0) break;
     }
     report.min_dihedral_after = worst(&report.slivers_after);
+    report.flat_on_surfaces = surface_diagonals_;
     write_back();
     return report;
   }
@@ -161,7 +170,7 @@ class Improver {
     // Faces of the mesh that are on a surface, or on its boundary or an
     // interface without a surface triangle (kept fixed, to be safe).
     for (const Triangle& t : mesh_.triangles) {
-      surface_faces_.insert(FaceKey(t[0], t[1], t[2]));
+      surface_faces_.emplace(FaceKey(t[0], t[1], t[2]), static_cast<std::size_t>(&t - mesh_.triangles.data()));
       for (int i = 0; i < 3; ++i) surface_edges_.insert(edge_key(t[i], t[(i + 1) % 3]));
     }
     // Each face is counted at its smallest vertex, among that vertex's
@@ -202,6 +211,7 @@ class Improver {
     for (std::size_t e = 0; e < mesh_.edges.size(); ++e) {
       const Edge& edge = mesh_.edges[e];
       surface_edges_.insert(edge_key(edge[0], edge[1]));
+      curve_edges_.insert(edge_key(edge[0], edge[1]));
       curve_edges[edge[0]].push_back(e);
       curve_edges[edge[1]].push_back(e);
     }
@@ -378,21 +388,74 @@ class Improver {
     return dot(points_[b] - points_[a], cross(points_[c] - points_[a], points_[d] - points_[a]));
   }
 
-  bool try_edge_removals(std::uint32_t t) {
+  // Removes an edge of t inside a stratum, or with `on_surface` one on a surface.
+  bool try_edge_removals(std::uint32_t t, bool on_surface = false) {
     const Tetrahedron k = tets_[t];
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
-        if (remove_edge(k[i], k[j])) return true;
+        if (surface_edges_.count(edge_key(k[i], k[j])) == static_cast<std::size_t>(on_surface) &&
+            remove_edge(k[i], k[j]))
+          return true;
     return false;
   }
 
-  // Replaces the tetrahedra around the interior edge ab by the best
-  // triangulation of their ring joined to a and b.
+  // A tetrahedron around the surface edge ab that is flat, with both of its
+  // faces at ab on the surface: one side of the surface triangulated with ab,
+  // the other with the tetrahedron's opposite edge. CGAL's parallel mesher
+  // leaves these on flat faults and sides (1 run in 6 of the faulted model at
+  // 250k tetrahedra); its flat faces keep every other flip from removing it.
+  // Returns its index in `around`, or `around.size()`.
+  std::size_t flat_on_surface(std::uint32_t a, std::uint32_t b, const std::vector<std::uint32_t>& around) const {
+    std::size_t found = around.size(), faces = 0;
+    for (std::size_t i = 0; i < around.size(); ++i) {
+      std::array<std::uint32_t, 2> other{};
+      int m = 0;
+      for (std::uint32_t v : tets_[around[i]])
+        if (v != a && v != b) other[m++] = v;
+      const auto f0 = surface_faces_.find(FaceKey(a, b, other[0]));
+      const auto f1 = surface_faces_.find(FaceKey(a, b, other[1]));
+      faces += (f0 != surface_faces_.end()) + (f1 != surface_faces_.end());
+      if (f0 == surface_faces_.end() || f1 == surface_faces_.end()) continue;
+      if (mesh_.triangle_refs[f0->second] != mesh_.triangle_refs[f1->second] || found != around.size())
+        return around.size();
+      double longest = 0;
+      const Tetrahedron& k = tets_[around[i]];
+      for (int x = 0; x < 4; ++x)
+        for (int y = x + 1; y < 4; ++y) longest = std::max(longest, distance(points_[k[x]], points_[k[y]]));
+      // Flat to rounding: taking it out moves the surface by no measurable volume.
+      if (std::abs(orient(a, b, other[0], other[1])) > kFlatVolume * longest * longest * longest) return around.size();
+      found = i;
+    }
+    // ab inside one surface (its two triangles the flat tetrahedron's faces,
+    // each also a face of the tetrahedron across), or on the mesh's boundary
+    // with the flat tetrahedron alone around it.
+    return faces == 4 || (faces == 2 && around.size() == 1) ? found : around.size();
+  }
+
+  // Replaces the tetrahedra around the edge ab by the best triangulation of
+  // their ring joined to a and b. An edge on a surface is removed only where
+  // a flat tetrahedron sits on it (flat_on_surface): the surface's two
+  // triangles at ab then become the flat one's other two faces, in the same
+  // plane, and the new tetrahedra are all of the stratum across.
   bool remove_edge(std::uint32_t a, std::uint32_t b) {
-    if (surface_edges_.count(edge_key(a, b))) return false;
+    const bool on_surface = surface_edges_.count(edge_key(a, b)) > 0;
+    if (on_surface && curve_edges_.count(edge_key(a, b))) return false;
     const std::vector<std::uint32_t> around = tets_with(a, b);
     const std::size_t n = around.size();
+    if (on_surface && n == 1 && flat_on_surface(a, b, around) == 0) {
+      // On the boundary: the flat tetrahedron goes, the faces behind it are the boundary now.
+      std::array<std::uint32_t, 2> other{};
+      int m = 0;
+      for (std::uint32_t v : tets_[around[0]])
+        if (v != a && v != b) other[m++] = v;
+      remove_tet(around[0]);
+      move_surface_diagonal(a, b, other[0], other[1]);
+      return true;
+    }
     if (n < 3 || n > kMaxRing) return false;
+    const std::size_t flat = on_surface ? flat_on_surface(a, b, around) : n;
+    if (on_surface && flat == n) return false;
+    const int ref = refs_[around[flat == 0 ? 1 : 0]];
     // The ring, ordered so that (a, b, r[i], r[i+1]) is positively oriented.
     // The cycle comes from which tetrahedra share a vertex, its direction
     // from the most clearly oriented one: a flat tetrahedron (the one to
@@ -400,8 +463,9 @@ class Improver {
     std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> neighbours;
     double before = 180, clearest = 0;
     std::array<std::uint32_t, 2> reference{};
-    for (std::uint32_t t : around) {
-      if (refs_[t] != refs_[around.front()]) return false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t t = around[i];
+      if (i != flat && refs_[t] != ref) return false;
       before = std::min(before, quality(t));
       std::array<std::uint32_t, 2> other{};
       int m = 0;
@@ -424,6 +488,21 @@ class Improver {
       const std::vector<std::uint32_t>& last = neighbours[ring.back()];
       if (std::find(last.begin(), last.end(), ring.front()) == last.end()) return false;
     }
+    // The flat tetrahedron's pair of the ring last and first: the polygon's
+    // edge between them becomes the surface's new diagonal.
+    std::array<std::uint32_t, 2> flat_pair{};
+    if (flat != n) {
+      int m = 0;
+      for (std::uint32_t v : tets_[around[flat]])
+        if (v != a && v != b) flat_pair[m++] = v;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t u = ring[i], w = ring[(i + 1) % n];
+        if ((u == flat_pair[0] && w == flat_pair[1]) || (u == flat_pair[1] && w == flat_pair[0])) {
+          std::rotate(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>((i + 1) % n), ring.end());
+          break;
+        }
+      }
+    }
 
     // Dynamic programme over the triangulations of the ring polygon.
     auto new_pair = [&](std::size_t i, std::size_t k, std::size_t j) {
@@ -445,8 +524,8 @@ class Improver {
         }
       }
     if (!(best[0][n - 1] > before + kMinGain) || best[0][n - 1] <= 0) return false;
-    const int ref = refs_[around.front()];
     for (std::uint32_t t : around) remove_tet(t);
+    if (flat != n) move_surface_diagonal(a, b, flat_pair[0], flat_pair[1]);
     std::vector<std::pair<std::size_t, std::size_t>> stack{{0, n - 1}};
     while (!stack.empty()) {
       const auto [i, j] = stack.back();
@@ -459,6 +538,25 @@ class Improver {
       stack.push_back({k, j});
     }
     return true;
+  }
+
+  // The surface triangles (a, b, c) and (a, b, d) become (c, d, a) and (c, d, b),
+  // facing the same way.
+  void move_surface_diagonal(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+    for (const std::uint32_t apex : {a, b}) {
+      const auto old = surface_faces_.find(FaceKey(a, b, apex == a ? c : d));
+      const std::size_t index = old->second;
+      surface_faces_.erase(old);
+      const Triangle& was = mesh_.triangles[index];
+      const Point facing = area_normal(points_[was[0]], points_[was[1]], points_[was[2]]);
+      Triangle now{c, d, apex};
+      if (dot(area_normal(points_[c], points_[d], points_[apex]), facing) < 0) std::swap(now[0], now[1]);
+      mesh_.triangles[index] = now;
+      surface_faces_.emplace(FaceKey(c, d, apex), index);
+    }
+    surface_edges_.erase(edge_key(a, b));
+    surface_edges_.insert(edge_key(c, d));
+    ++surface_diagonals_;
   }
 
   bool try_face_flips(std::uint32_t t) {
@@ -582,8 +680,10 @@ class Improver {
   std::vector<Point> axis_;
   std::vector<int> surface_;           // curved vertices: the 1-based surface they stay on,
   std::vector<std::uint32_t> part_;    // and its part
-  std::unordered_set<std::uint64_t> surface_edges_;
-  std::unordered_set<FaceKey, FaceHash> surface_faces_;
+  std::unordered_set<std::uint64_t> surface_edges_;  // edges of surface triangles and feature curves
+  std::unordered_set<std::uint64_t> curve_edges_;    // edges of feature curves
+  std::unordered_map<FaceKey, std::size_t, FaceHash> surface_faces_;  // -> index in mesh_.triangles
+  std::size_t surface_diagonals_ = 0;  // flat tetrahedra taken off a surface
 };
 
 }  // namespace

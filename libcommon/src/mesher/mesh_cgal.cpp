@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -473,10 +474,27 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
   }
   if (unmatched > 0 && run.note)
     run.note(std::to_string(unmatched) + " boundary triangles had a patch id of no input surface and were left out");
-  for (auto e = c3t3.edges_in_complex_begin(); e != c3t3.edges_in_complex_end(); ++e) {
-    const auto cell = e->first;
-    mesh.edges.push_back(Edge{id(cell->vertex(e->second)), id(cell->vertex(e->third))});
-    mesh.edge_refs.push_back(static_cast<int>(c3t3.curve_index(*e)));
+  // Feature edges from each curve vertex's neighbours along its curves, not
+  // edges_in_complex: that visits every edge of the triangulation, circling
+  // around each, and looks it up in the complex's map (0.25 s of 0.3 s here
+  // at 250k tetrahedra). Each edge once, from its end with the smaller id,
+  // neighbours in id order: the same order whatever the handles' addresses.
+  std::vector<std::pair<Vertex_handle, typename C3t3::Curve_index>> along;
+  std::vector<std::pair<std::uint32_t, int>> ends;
+  for (auto v : c3t3.triangulation().finite_vertex_handles()) {
+    if (v->in_dimension() > 1 || v->in_dimension() < 0) continue;
+    along.clear();
+    c3t3.adjacent_vertices_in_complex(v, std::back_inserter(along));
+    if (along.empty()) continue;
+    const std::uint32_t here = id(v);
+    ends.clear();
+    for (const auto& [w, curve] : along)
+      if (const std::uint32_t there = id(w); here < there) ends.emplace_back(there, static_cast<int>(curve));
+    std::sort(ends.begin(), ends.end());
+    for (const auto& [there, curve] : ends) {
+      mesh.edges.push_back(Edge{here, there});
+      mesh.edge_refs.push_back(curve);
+    }
   }
   for (const Subdomain& s : run.complex.subdomains)
     if (!s.name.empty()) mesh.subdomain_names[s.id] = s.name;

@@ -395,24 +395,29 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       const ImproveReport& r = result.improvement;
       MeshPhase phase{"improve", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                       result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}};
+      const std::string flats =
+          r.flat_on_surfaces > 0 ? std::to_string(r.flat_on_surfaces) + " of them under flat tetrahedra on a surface, " : "";
       phase.outcome = std::to_string(r.slivers_before) + " -> " + std::to_string(r.slivers_after) + " below " +
                       fixed(options.improvement.target_angle, 1) + " deg, min " + fixed(r.min_dihedral_before, 2) +
                       " -> " + fixed(r.min_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
-                      " edge removals, " + std::to_string(r.face_flips) + " face flips, " +
-                      std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) + " contractions, " + std::to_string(r.passes) + " passes)";
+                      " edge removals, " + flats + std::to_string(r.face_flips) + " face flips, " +
+                      std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) +
+                      " contractions, " + std::to_string(r.passes) + " passes)";
       report(progress, "improve", 1.0, phase.outcome);
       if (note) note("improve: " + phase.outcome);
       result.phases.push_back(std::move(phase));
     }
   };
   mesh_and_improve(options);
-  // CGAL's parallel mesher can leave a flat tetrahedron on a planar surface
-  // that no flip, edge removal or move of the sliver removal can take out
-  // (measured: 1 run in 12 of the faulted model at cell size 12, two threads:
-  // its four vertices on the fault, and both ways of removing its inner edge
-  // flat against a horizon). FLAC3D cannot use it; the sequential mesher does
-  // not make it. Such a mesh is made again with one thread.
-  if (options.threads != 1 && options.improve) {
+  // CGAL's parallel mesher leaves flat tetrahedra on planar surfaces; the one
+  // kind no flip inside a stratum can take out (two faces on the surface,
+  // measured 1 run in 6 of the faulted model at 250k tetrahedra) the sliver
+  // removal takes out by moving the surface's diagonal (0 fallbacks in 16
+  // runs at cell sizes 2.2 and 12 since). Any other flat tetrahedron that
+  // remains, which FLAC3D cannot use and the sequential mesher does not make,
+  // has the mesh made again with one thread.
+  // (No scan when the sliver removal's minimum is above the bound already.)
+  if (options.threads != 1 && options.improve && result.improvement.min_dihedral_after < kFlatDegrees) {
     std::size_t flat = 0;
     const auto& v = result.mesh.vertices;
     for (const Tetrahedron& t : result.mesh.tetrahedra)
