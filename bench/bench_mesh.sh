@@ -12,7 +12,8 @@
 #   [REPEAT=N] bash bench/bench_mesh.sh [BIN_DIR] [SOURCE_DIR] [CELL_SIZE]
 #
 # Each geo-mesh configuration but the paper's runs REPEAT times (default 3)
-# and the fastest run is shown; TetGen runs once.
+# and the fastest run is shown (TetGen likewise, after one run that scales its
+# volume bound to a similar count).
 # BIN_DIR defaults to build/bin, SOURCE_DIR to this checkout, CELL_SIZE to 2.2
 # (m, in the 100 x 80 x 60 m box). Timings vary by about 40 percent from run to
 # run on shared machines; never assert on them.
@@ -41,14 +42,20 @@ GEOTET_VOXELS=0 REPEAT=1 run paper1cgal --paper --threads 1
 # run's --cell-size SIZE comes first; geo-mesh keeps the last plain --cell-size.
 run graded1 --threads 1 --cell-size "$(awk -v s="$SIZE" 'BEGIN { print 3 * s }')" --facet-size "$SIZE" --grade 0.3
 
-# TetGen: -a bounds every tetrahedron's volume; the model's volume over
-# geo-mesh's count (one thread) asks for about as many.
+# TetGen: -a bounds every tetrahedron's volume, scaled from the model's
+# volume over geo-mesh's count (one thread) to give about as many.
 tetgen_row=""
 if command -v tetgen >/dev/null && command -v python3 >/dev/null; then
   volume=$(awk '{ v += $2 } END { print v }' "${MODEL%.gtc}.volumes")
   tets=$(awk '/tetrahedra, .* triangles, .* feature edges in/ { print $4 }' "$WORK/default1.err")
   bound=$(awk -v v="$volume" -v n="$tets" 'BEGIN { printf "%.6g", v / n }')
   python3 "$here/bench/tetgen_compare.py" poly "$MODEL" "$WORK/tg.poly"
+  # -a bounds the largest volume, so TetGen makes about twice as many; one
+  # run to see how many, and the bound scaled for a similar count (TetGen's
+  # rate per tetrahedron depends on the count: 132k/s at 290k, 171k/s at 527k).
+  tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"
+  made=$(awk 'NR == 1 { print $1 }' "$WORK/tg.1.ele")
+  bound=$(awk -v b="$bound" -v made="$made" -v n="$tets" 'BEGIN { printf "%.6g", b * made / n }')
   best=""
   for ((i = 0; i < REPEAT; i++)); do  # the fastest of REPEAT runs, as for geo-mesh
     t0=$(date +%s.%N)

@@ -78,9 +78,10 @@ struct MeshOptions {
   // 1.1 times before the voxel grid and the output fixes of session 4), their
   // output differs run to run and CGAL's parallel exuder is skipped.
   // CGAL 5.5's parallel mesher, whose exuder is skipped, leaves flat
-  // tetrahedra on planar surfaces; the sliver removal fixes them since it
-  // orders an edge's ring without trusting a flat tetrahedron's orientation
-  // (12 runs of 12 at 10.9 degrees or more, against 1 of 6 at 0.00 before).
+  // tetrahedra on planar surfaces, which the sliver removal takes out, and a
+  // lower minimum angle after it: 9.3 to 11.8 degrees on the faulted model
+  // with defaults (6 runs; 12.0 with one thread), under the 10 degrees the
+  // defaults promise in one run of six: so one thread stays the default.
   int threads = 1;                       // 0: all cores; 1: sequential and deterministic
   std::size_t max_vertices = 10'000'000; // 0: no limit
   double time_limit = 0;                 // seconds for the whole run, 0: none
