@@ -78,12 +78,13 @@ volume_errors() {
   done
 }
 
-# phases NAME...: seconds per phase per run.
+# phases NAME...: seconds per phase per run ("output": building CGAL's
+# domain and converting its mesh to ours; "check": the self-check).
 phases() {
   echo "Phases (seconds):"
   for name in "$@"; do
     printf "  %-9s" "$name:"
-    grep -E "^geo-mesh: (features|protection|refinement|odt|lloyd|perturb|exude|improve): [0-9.]+ s," "$WORK/$name.err" |
+    grep -E "^geo-mesh: (thickness|features|protection|refinement|odt|lloyd|perturb|exude|output|improve|check): [0-9.]+ s," "$WORK/$name.err" |
       sed -E 's/^geo-mesh: ([a-z]+): ([0-9.]+) s.*/\1 \2/' | tr '\n' ' '
     echo
   done

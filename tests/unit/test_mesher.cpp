@@ -667,12 +667,21 @@ TEST(MeshImprove, RemovesAFlatTetrahedronOnAPlanarSurface) {
 // many around bd for an edge removal. Only moving the surface's diagonal to bd
 // takes it out: the stratum below is remade around bd, the surface stays in
 // its plane, facing the same way. The same flat tetrahedron on the mesh's
-// boundary (no stratum below) simply goes.
+// boundary (no stratum below) simply goes; so does one on a surface curved by
+// a rounding (c lifted by 1e-8), but not one on a surface folded by 1e-3 at
+// ac: that would move the surface.
 TEST(MeshImprove, RemovesAFlatTetrahedronSandwichedOnASurface) {
-  for (const bool below_too : {true, false}) {
-    SCOPED_TRACE(below_too ? "on an interface" : "on the boundary");
+  struct Case {
+    bool below_too;
+    double lift;
+  };
+  for (const Case& test : {Case{true, 0}, Case{false, 0}, Case{true, 1e-8}, Case{true, 1e-3}}) {
+    const bool below_too = test.below_too;
+    SCOPED_TRACE(std::string(below_too ? "on an interface" : "on the boundary") + ", lift " +
+                 std::to_string(test.lift));
+    const bool goes = test.lift < 1e-6;
     TetMesh m;
-    m.vertices = {{-1, 0, 0}, {0, -1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, -1}};
+    m.vertices = {{-1, 0, 0}, {0, -1, 0}, {1, 0, test.lift}, {0, 1, 0}, {0, 0, -1}};
     const std::uint32_t a = 0, b = 1, c = 2, d = 3, e = 4;
     auto add = [&](Tetrahedron t, int ref) {
       const auto& v = m.vertices;
@@ -711,13 +720,20 @@ TEST(MeshImprove, RemovesAFlatTetrahedronSandwichedOnASurface) {
     const auto volumes = volumes_by_ref(m);
     const std::size_t triangles = m.triangles.size();
 
+    const std::vector<Triangle> surface_before = m.triangles;
     const ImproveReport r = improve_mesh(m, nullptr);
-    EXPECT_LT(r.min_dihedral_before, 0);
+    EXPECT_LT(r.min_dihedral_before, 1);
+    if (!goes) {
+      EXPECT_EQ(r.flat_on_surfaces, 0u);
+      EXPECT_EQ(m.triangles, surface_before);
+      EXPECT_EQ(conformity_faults(m), 0u);
+      continue;
+    }
     EXPECT_EQ(r.flat_on_surfaces, 1u);
     EXPECT_GT(r.min_dihedral_after, 0);
     EXPECT_EQ(m.tetrahedra.size(), below_too ? 10u : 8u);  // the fan, and two below around bd
     EXPECT_EQ(conformity_faults(m), 0u);
-    for (const auto& [ref, volume] : volumes) EXPECT_NEAR(volumes_by_ref(m)[ref], volume, 1e-12) << ref;
+    for (const auto& [ref, volume] : volumes) EXPECT_NEAR(volumes_by_ref(m)[ref], volume, 1e-7) << ref;
     ASSERT_EQ(m.triangles.size(), triangles);
     std::set<std::set<std::uint32_t>> surface;
     for (std::size_t i = 0; i < m.triangles.size(); ++i) {

@@ -31,9 +31,9 @@ constexpr double kFlatTolerance = 1e-9;
 constexpr int kSmoothingIterations = 8;
 constexpr std::size_t kMaxRing = 7;  // edge removal: the most tetrahedra around an edge
 constexpr double kMaxProjection = 0.25;
-// A tetrahedron counts as flat to rounding when six times its volume is at
-// most this times its longest edge cubed.
-constexpr double kFlatVolume = 1e-9;
+// A tetrahedron on a surface counts as flat when its height over its surface
+// faces is at most this times its longest edge.
+constexpr double kFlatHeight = 1e-6;
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -422,8 +422,16 @@ class Improver {
       const Tetrahedron& k = tets_[around[i]];
       for (int x = 0; x < 4; ++x)
         for (int y = x + 1; y < 4; ++y) longest = std::max(longest, distance(points_[k[x]], points_[k[y]]));
-      // Flat to rounding: taking it out moves the surface by no measurable volume.
-      if (std::abs(orient(a, b, other[0], other[1])) > kFlatVolume * longest * longest * longest) return around.size();
+      // Flat: its height over either surface triangle, by which the surface
+      // moves where its diagonal moves, is a rounding of its size (on a
+      // curved surface, where the two triangles are not quite in one plane:
+      // 1.9e-7 of it for the one on RING A2's horizon that sent the parallel
+      // mesh back to one thread). Its four vertices stay on the surface.
+      const double six_volume = std::abs(orient(a, b, other[0], other[1]));
+      // (Height over a face = six times the volume over twice its area, |area normal|.)
+      const double smaller_normal = std::min(norm(area_normal(points_[a], points_[b], points_[other[0]])),
+                                             norm(area_normal(points_[a], points_[b], points_[other[1]])));
+      if (!(six_volume <= kFlatHeight * longest * smaller_normal)) return around.size();
       found = i;
     }
     // ab inside one surface (its two triangles the flat tetrahedron's faces,
