@@ -73,8 +73,8 @@ struct MeshOptions {
   bool improve = true;
   ImproveOptions improvement;
 
-  // 1 by default: the sequential mesher is deterministic. Two threads are 1.79
-  // times faster (faulted at 250k tetrahedra, bench/results/mesh-2026-12-13-s4.md;
+  // 1 by default: the sequential mesher is deterministic. Two threads are 1.9
+  // to 2.0 times faster (faulted at 250k tetrahedra, bench/results/mesh-2026-12-13-s5.md;
   // 1.1 times before the voxel grid and the output fixes of session 4), their
   // output differs run to run and CGAL's parallel exuder is skipped.
   // CGAL 5.5's parallel mesher, whose exuder is skipped, leaves flat
