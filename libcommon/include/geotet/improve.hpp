@@ -8,10 +8,10 @@
 // contraction that removes a vertex inside a stratum. Surfaces,
 // curves and subdomain labels are kept: the triangles and edges of the mesh
 // keep their connectivity, and no tetrahedron changes stratum; but for one
-// case: a flat tetrahedron on a flat surface (its four vertices in the
-// surface's plane, two of its faces surface triangles) goes, and the two
-// triangles become its other two faces, in the same plane (CGAL's parallel
-// mesher leaves these, and no other flip can take them out).
+// case: a flat tetrahedron on a surface (two of its faces surface triangles,
+// its height over them at most a millionth of its size) goes, and the two
+// triangles become its other two faces, on the same four surface vertices
+// (CGAL's parallel mesher leaves these, and no other flip can take them out).
 #pragma once
 
 #include <cstddef>
@@ -35,7 +35,7 @@ struct ImproveReport {
   std::size_t slivers_before = 0, slivers_after = 0;  // tetrahedra below the target
   double min_dihedral_before = 0, min_dihedral_after = 0;
   std::size_t edge_removals = 0, face_flips = 0, vertex_moves = 0, edge_contractions = 0;
-  // Flat tetrahedra on a flat surface taken out by moving the surface's
+  // Flat tetrahedra on a surface taken out by moving the surface's
   // diagonal under them (counted among the edge removals).
   std::size_t flat_on_surfaces = 0;
   int passes = 0;

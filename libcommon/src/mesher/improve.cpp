@@ -389,6 +389,15 @@ class Improver {
   }
 
   // Removes an edge of t inside a stratum, or with `on_surface` one on a surface.
+  // The two vertices of tetrahedron t other than a and b (t contains edge ab).
+  std::array<std::uint32_t, 2> opposite(std::uint32_t t, std::uint32_t a, std::uint32_t b) const {
+    std::array<std::uint32_t, 2> other{};
+    int m = 0;
+    for (std::uint32_t v : tets_[t])
+      if (v != a && v != b) other[m++] = v;
+    return other;
+  }
+
   bool try_edge_removals(std::uint32_t t, bool on_surface = false) {
     const Tetrahedron k = tets_[t];
     for (int i = 0; i < 4; ++i)
@@ -402,16 +411,14 @@ class Improver {
   // A tetrahedron around the surface edge ab that is flat, with both of its
   // faces at ab on the surface: one side of the surface triangulated with ab,
   // the other with the tetrahedron's opposite edge. CGAL's parallel mesher
-  // leaves these on flat faults and sides (1 run in 6 of the faulted model at
-  // 250k tetrahedra); its flat faces keep every other flip from removing it.
+  // leaves these on faults, horizons and sides (1 run in 6 of the faulted model
+  // at 250k tetrahedra, every run of RING A2); its flat faces keep every other
+  // flip from removing it.
   // Returns its index in `around`, or `around.size()`.
   std::size_t flat_on_surface(std::uint32_t a, std::uint32_t b, const std::vector<std::uint32_t>& around) const {
     std::size_t found = around.size(), faces = 0;
     for (std::size_t i = 0; i < around.size(); ++i) {
-      std::array<std::uint32_t, 2> other{};
-      int m = 0;
-      for (std::uint32_t v : tets_[around[i]])
-        if (v != a && v != b) other[m++] = v;
+      const std::array<std::uint32_t, 2> other = opposite(around[i], a, b);
       const auto f0 = surface_faces_.find(FaceKey(a, b, other[0]));
       const auto f1 = surface_faces_.find(FaceKey(a, b, other[1]));
       faces += (f0 != surface_faces_.end()) + (f1 != surface_faces_.end());
@@ -452,10 +459,7 @@ class Improver {
     const std::size_t n = around.size();
     if (on_surface && n == 1 && flat_on_surface(a, b, around) == 0) {
       // On the boundary: the flat tetrahedron goes, the faces behind it are the boundary now.
-      std::array<std::uint32_t, 2> other{};
-      int m = 0;
-      for (std::uint32_t v : tets_[around[0]])
-        if (v != a && v != b) other[m++] = v;
+      const std::array<std::uint32_t, 2> other = opposite(around[0], a, b);
       remove_tet(around[0]);
       move_surface_diagonal(a, b, other[0], other[1]);
       return true;
@@ -475,10 +479,7 @@ class Improver {
       const std::uint32_t t = around[i];
       if (i != flat && refs_[t] != ref) return false;
       before = std::min(before, quality(t));
-      std::array<std::uint32_t, 2> other{};
-      int m = 0;
-      for (std::uint32_t v : tets_[t])
-        if (v != a && v != b) other[m++] = v;
+      const std::array<std::uint32_t, 2> other = opposite(t, a, b);
       neighbours[other[0]].push_back(other[1]);
       neighbours[other[1]].push_back(other[0]);
       const double o = orient(a, b, other[0], other[1]);
@@ -500,9 +501,7 @@ class Improver {
     // edge between them becomes the surface's new diagonal.
     std::array<std::uint32_t, 2> flat_pair{};
     if (flat != n) {
-      int m = 0;
-      for (std::uint32_t v : tets_[around[flat]])
-        if (v != a && v != b) flat_pair[m++] = v;
+      flat_pair = opposite(around[flat], a, b);
       for (std::size_t i = 0; i < n; ++i) {
         const std::uint32_t u = ring[i], w = ring[(i + 1) % n];
         if ((u == flat_pair[0] && w == flat_pair[1]) || (u == flat_pair[1] && w == flat_pair[0])) {
