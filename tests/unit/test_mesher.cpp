@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <iterator>
 #include <map>
@@ -256,12 +257,11 @@ void mesh_testdata(const std::string& name, const MeshOptions& options, const st
   const MeshResult result = mesh_complex(complex, options);
   const MeshCheck check = check_mesh(complex, result.mesh, label, largest_facet_distance(result));
   print(label, result, check);
-  // The sliver removal's promise on models whose own angles allow it, with the
-  // (default) sequential mesher. With CGAL's parallel mesher (no exuder) the
-  // pass must at least remove the flat tetrahedra it leaves on planar
-  // surfaces (measured since the fix: 12 runs of 12 at 10.9 degrees or more).
-  if (options.improve && options.threads == 1) EXPECT_GE(check.min_dihedral, 10.0) << label;
-  if (options.improve && options.threads != 1) EXPECT_GE(check.min_dihedral, 5.0) << label;
+  // The sliver removal's promise on models whose own angles allow it, with
+  // the sequential mesher and with CGAL's parallel one (no exuder; flat
+  // tetrahedra on surfaces and slivers on two feature-curve vertices, which
+  // the flips, the surface diagonal moves and the edge splits take out).
+  if (options.improve) EXPECT_GE(check.min_dihedral, 10.0) << label;
 }
 
 }  // namespace
@@ -574,6 +574,32 @@ std::map<int, double> volumes_by_ref(const TetMesh& mesh) {
   return v;
 }
 
+// Adds tetrahedron t (turned positive) of stratum ref to m.
+void add_tetrahedron(TetMesh& m, Tetrahedron t, int ref) {
+  const auto& v = m.vertices;
+  if (signed_volume(v[t[0]], v[t[1]], v[t[2]], v[t[3]]) < 0) std::swap(t[0], t[1]);
+  m.tetrahedra.push_back(t);
+  m.tetrahedron_refs.push_back(ref);
+}
+
+// A fan of tetrahedra of stratum ref around the edge ab, from vertex `first`
+// through new vertices at `between` to vertex `last`; `boundary` gets each
+// fan face that does not contain ab (u, v, w).
+void add_fan(TetMesh& m, std::uint32_t a, std::uint32_t b, std::uint32_t first, const std::vector<Point>& between,
+             std::uint32_t last, int ref, const std::function<void(std::uint32_t, std::uint32_t, std::uint32_t)>& boundary) {
+  std::vector<std::uint32_t> arc{first};
+  for (const Point& p : between) {
+    m.vertices.push_back(p);
+    arc.push_back(static_cast<std::uint32_t>(m.vertices.size() - 1));
+  }
+  arc.push_back(last);
+  for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
+    add_tetrahedron(m, {a, b, arc[i], arc[i + 1]}, ref);
+    boundary(a, arc[i], arc[i + 1]);
+    boundary(b, arc[i], arc[i + 1]);
+  }
+}
+
 }  // namespace
 
 TEST(MeshImprove, DihedralAngleOfRegularFlatAndInvertedTetrahedra) {
@@ -631,12 +657,7 @@ TEST(MeshImprove, RemovesAFlatTetrahedronOnAPlanarSurface) {
   TetMesh m;
   m.vertices = {{-1, 0, 0}, {0, -1, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}};
   const std::uint32_t a = 0, b = 1, c = 2, d = 3, g = 4, e = 5;
-  auto add = [&](Tetrahedron t, int ref) {
-    const auto& v = m.vertices;
-    if (signed_volume(v[t[0]], v[t[1]], v[t[2]], v[t[3]]) < 0) std::swap(t[0], t[1]);
-    m.tetrahedra.push_back(t);
-    m.tetrahedron_refs.push_back(ref);
-  };
+  auto add = [&](const Tetrahedron& t, int ref) { add_tetrahedron(m, t, ref); };
   add({a, b, c, d}, 1);  // flat
   add({a, b, d, g}, 1);
   add({b, c, d, g}, 1);
@@ -683,30 +704,16 @@ TEST(MeshImprove, RemovesAFlatTetrahedronSandwichedOnASurface) {
     TetMesh m;
     m.vertices = {{-1, 0, 0}, {0, -1, 0}, {1, 0, test.lift}, {0, 1, 0}, {0, 0, -1}};
     const std::uint32_t a = 0, b = 1, c = 2, d = 3, e = 4;
-    auto add = [&](Tetrahedron t, int ref) {
-      const auto& v = m.vertices;
-      if (signed_volume(v[t[0]], v[t[1]], v[t[2]], v[t[3]]) < 0) std::swap(t[0], t[1]);
-      m.tetrahedra.push_back(t);
-      m.tetrahedron_refs.push_back(ref);
-    };
+    auto add = [&](const Tetrahedron& t, int ref) { add_tetrahedron(m, t, ref); };
     auto boundary = [&](std::uint32_t u, std::uint32_t v, std::uint32_t w) {
       m.triangles.push_back({u, v, w});
       m.triangle_refs.push_back(2);
     };
     add({a, b, c, d}, 1);  // flat
     // Above: an arc of points from a over to c, a tetrahedron around bd per step.
-    std::vector<std::uint32_t> arc{a};
-    for (int i = 1; i < 8; ++i) {
-      const double angle = M_PI * (1 - i / 8.0);
-      m.vertices.push_back({std::cos(angle), 0, std::sin(angle)});
-      arc.push_back(static_cast<std::uint32_t>(m.vertices.size() - 1));
-    }
-    arc.push_back(c);
-    for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
-      add({b, d, arc[i], arc[i + 1]}, 1);
-      boundary(b, arc[i], arc[i + 1]);
-      boundary(d, arc[i], arc[i + 1]);
-    }
+    std::vector<Point> arc;
+    for (int i = 1; i < 8; ++i) arc.push_back({std::cos(M_PI * (1 - i / 8.0)), 0, std::sin(M_PI * (1 - i / 8.0))});
+    add_fan(m, b, d, a, arc, c, 1, boundary);
     if (below_too) {
       add({a, b, c, e}, 2);
       add({a, c, d, e}, 2);
@@ -744,6 +751,57 @@ TEST(MeshImprove, RemovesAFlatTetrahedronSandwichedOnASurface) {
     }
     EXPECT_EQ(surface, (std::set<std::set<std::uint32_t>>{{a, b, d}, {b, c, d}}));
   }
+}
+
+// A sliver that only a new vertex removes, as CGAL's parallel mesher leaves
+// them against feature curves: p0 p1 p2 p3, a square with its diagonal p2 p3
+// lifted by 0.05, its dihedral angle at p0 p1 172 degrees. Every vertex is
+// fixed (each boundary triangle its own surface, at a corner); its upper faces
+// are an interface with the stratum above (apex t); below, a fan of eight
+// tetrahedra around p0 p1, too many for an edge removal, and a 2-3 flip with
+// one of them leaves the same wedge. Splitting p0 p1 at a vertex that moves
+// down into the fan takes it out, with volumes, surfaces and conformity kept.
+TEST(MeshImprove, SplitsAnEdgeToRemoveASliverOfFixedVertices) {
+  TetMesh m;
+  const double h = 0.05;
+  m.vertices = {{0, 0, 0}, {1, 1, 0}, {1, 0, h}, {0, 1, h}, {0.5, 0.5, 1}};
+  const std::uint32_t p0 = 0, p1 = 1, p2 = 2, p3 = 3, t = 4;
+  auto add = [&](const Tetrahedron& k, int ref) { add_tetrahedron(m, k, ref); };
+  int next_surface = 1;
+  auto surface = [&](std::uint32_t u, std::uint32_t v, std::uint32_t w) {
+    m.triangles.push_back({u, v, w});
+    m.triangle_refs.push_back(next_surface++);
+  };
+  add({p0, p1, p2, p3}, 1);  // the sliver
+  add({t, p0, p2, p3}, 2);
+  add({t, p1, p2, p3}, 2);
+  surface(p0, p2, p3);
+  surface(p1, p2, p3);
+  for (std::uint32_t apex : {p0, p1})
+    for (std::uint32_t side : {p2, p3}) surface(t, apex, side);
+  // The fan below p0 p1: from p3 round under the axis to p2.
+  const Point centre{0.5, 0.5, 0}, across{std::sqrt(0.5), -std::sqrt(0.5), 0}, up{0, 0, 1};
+  const double from = std::atan2(h, -std::sqrt(0.5)) - 2 * M_PI, to = std::atan2(h, std::sqrt(0.5));
+  std::vector<Point> arc;
+  for (int i = 1; i < 8; ++i) {
+    const double angle = from + (to - from) * i / 8.0;
+    arc.push_back(centre + 0.7 * std::cos(angle) * across + 0.7 * std::sin(angle) * up);
+  }
+  add_fan(m, p0, p1, p3, arc, p2, 1, surface);
+  ASSERT_EQ(conformity_faults(m), 0u);
+  const auto volumes = volumes_by_ref(m);
+  const std::vector<Triangle> triangles = m.triangles;
+  const std::size_t vertices = m.vertices.size();
+
+  const ImproveReport r = improve_mesh(m, nullptr);
+  EXPECT_LT(r.min_dihedral_before, 6);
+  EXPECT_EQ(r.edge_splits, 1u);
+  EXPECT_GT(r.min_dihedral_after, 12);
+  EXPECT_EQ(m.vertices.size(), vertices + 1);
+  EXPECT_EQ(m.vertex_refs.size(), m.vertex_refs.empty() ? 0u : m.vertices.size());
+  EXPECT_EQ(m.triangles, triangles);
+  EXPECT_EQ(conformity_faults(m), 0u);
+  for (const auto& [ref, volume] : volumes) EXPECT_NEAR(volumes_by_ref(m)[ref], volume, 1e-12) << ref;
 }
 
 // --grade: small tetrahedra at the surfaces growing to the stratum's size, so

@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
       ->default_val(o.perturb.sliver_bound);
   app.add_option("--exude-bound", o.exude.sliver_bound, "Exuder works on tetrahedra below this dihedral angle, degrees (0: all, slow)")
       ->default_val(o.exude.sliver_bound);
-  app.add_option("--threads", o.threads, "Threads (0: all cores; 1: sequential, the same output every run; two are about 1.9x faster, their output differs run to run)")
+  app.add_option("--threads", o.threads, "Threads (0: all cores; 1: sequential, the same output every run; two are about 1.9x faster than one, their output differs run to run)")
       ->default_val(o.threads);
   app.add_option("--max-vertices", o.max_vertices, "Stop (and write nothing) past this many vertices (0: no limit)")
       ->default_val(o.max_vertices);

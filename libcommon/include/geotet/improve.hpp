@@ -4,8 +4,10 @@
 // In the spirit of Klingner and Shewchuk's mesh improvement: topological flips
 // (edge removal, 2-3 face flips) inside a stratum and vertex smoothing that
 // moves a vertex freely inside its stratum, within its plane on a flat surface
-// (or back onto a curved one) and along a straight feature curve, and edge
-// contraction that removes a vertex inside a stratum. Surfaces,
+// (or back onto a curved one) and along a straight feature curve, edge
+// contraction that removes a vertex inside a stratum, and edge splits that add
+// one (for slivers that lean on two fixed vertices of a feature curve, which
+// CGAL's parallel mesher leaves more of). Surfaces,
 // curves and subdomain labels are kept: the triangles and edges of the mesh
 // keep their connectivity, and no tetrahedron changes stratum; but for one
 // case: a flat tetrahedron on a surface (two of its faces surface triangles,
@@ -34,7 +36,7 @@ struct ImproveOptions {
 struct ImproveReport {
   std::size_t slivers_before = 0, slivers_after = 0;  // tetrahedra below the target
   double min_dihedral_before = 0, min_dihedral_after = 0;
-  std::size_t edge_removals = 0, face_flips = 0, vertex_moves = 0, edge_contractions = 0;
+  std::size_t edge_removals = 0, face_flips = 0, vertex_moves = 0, edge_contractions = 0, edge_splits = 0;
   // Flat tetrahedra on a surface taken out by moving the surface's
   // diagonal under them (counted among the edge removals).
   std::size_t flat_on_surfaces = 0;

@@ -73,16 +73,14 @@ struct MeshOptions {
   bool improve = true;
   ImproveOptions improvement;
 
-  // 1 by default: the sequential mesher is deterministic. Two threads are 1.9
-  // to 2.0 times faster (faulted at 250k tetrahedra, bench/results/mesh-2026-12-13-s5.md;
-  // 1.1 times before the voxel grid and the output fixes of session 4), their
-  // output differs run to run and CGAL's parallel exuder is skipped.
-  // CGAL 5.5's parallel mesher, whose exuder is skipped, leaves flat
-  // tetrahedra on planar surfaces, which the sliver removal takes out, and a
-  // lower minimum angle after it: 9.3 to 11.8 degrees on the faulted model
-  // with defaults (6 runs; 12.0 with one thread), under the 10 degrees the
-  // defaults promise in one run of six: so one thread stays the default.
-  int threads = 1;                       // 0: all cores; 1: sequential and deterministic
+  // All cores by default. Two threads are 1.9 to 2.0 times faster than one
+  // (faulted at 250k tetrahedra, bench/results/); their output differs run to
+  // run and CGAL's parallel exuder is skipped. The sliver removal's edge
+  // splits took the parallel meshes to the one-thread minimum: 11.9 to 12.0
+  // degrees in 10 runs each of the faulted models, layercake, lens and RING
+  // A1 and A2 (9.3 to 11.8 on faulted before them). One thread gives the
+  // same bytes run after run.
+  int threads = 0;                       // 0: all cores; 1: sequential and deterministic
   std::size_t max_vertices = 10'000'000; // 0: no limit
   double time_limit = 0;                 // seconds for the whole run, 0: none
   // Seconds for one of CGAL's phases (kBudgetedPhases), 0: none. CGAL 5.5's

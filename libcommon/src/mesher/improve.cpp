@@ -1,6 +1,7 @@
 // Sliver removal: edge removal and 2-3 flips inside a stratum, then vertex
 // smoothing within each vertex's freedom, then edge contraction of a vertex
-// inside a stratum (improve.hpp says what is kept).
+// inside a stratum, then an edge split at a new vertex inside a stratum
+// (improve.hpp says what is kept).
 #include "geotet/improve.hpp"
 
 #include <algorithm>
@@ -120,8 +121,14 @@ class Improver {
           if (smooth(v)) ++report.vertex_moves, ++changes, moved = true;
         // Two free vertices can hold each other in a sliver that no move of
         // one alone improves: contract an edge of it instead.
-        if (!moved && alive_[t] && quality(t) < options_.target_angle && try_contractions(t))
+        if (moved || !alive_[t] || quality(t) >= options_.target_angle) continue;
+        if (try_contractions(t)) {
           ++report.edge_contractions, ++changes;
+          continue;
+        }
+        // What is left mostly leans on two fixed vertices of a feature curve:
+        // a new vertex inside the stratum, placed by smoothing, splits it.
+        if (try_edge_splits(t)) ++report.edge_splits, ++changes;
       }
       if (changes == 0) break;
     }
@@ -648,6 +655,58 @@ class Improver {
     return true;
   }
 
+  bool try_edge_splits(std::uint32_t t) {
+    const Tetrahedron k = tets_[t];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        if (!surface_edges_.count(edge_key(k[i], k[j])) && split_edge(k[i], k[j])) return true;
+    return false;
+  }
+
+  // Splits the edge ab inside a stratum at a new free vertex m: each
+  // tetrahedron around ab becomes two, one on each side of m; then m moves
+  // where its star is best. Kept when the star's worst angle beats the worst
+  // of the tetrahedra it replaced, else undone (the old tetrahedra come back
+  // in their own slots).
+  bool split_edge(std::uint32_t a, std::uint32_t b) {
+    const std::vector<std::uint32_t> around = tets_with(a, b);
+    if (around.empty()) return false;
+    const int ref = refs_[around.front()];
+    double before = 180;
+    for (std::uint32_t t : around) {
+      if (refs_[t] != ref) return false;
+      before = std::min(before, quality(t));
+    }
+    const auto m = static_cast<std::uint32_t>(points_.size());
+    points_.push_back(0.5 * (points_[a] + points_[b]));
+    freedom_.push_back(Freedom::free);
+    axis_.push_back(Point{0, 0, 0});
+    surface_.push_back(0);
+    part_.push_back(0);
+    removed_.push_back(0);
+    incident_.emplace_back();
+    const std::size_t first_new = tets_.size();
+    for (std::uint32_t t : around) {
+      remove_tet(t);
+      Tetrahedron with_a = tets_[t], with_b = tets_[t];
+      std::replace(with_a.begin(), with_a.end(), b, m);
+      std::replace(with_b.begin(), with_b.end(), a, m);
+      add_tet(with_a, ref);
+      add_tet(with_b, ref);
+    }
+    smooth(m);
+    if (star_quality(m, points_[m]) > before + kMinGain) return true;
+    for (std::size_t t = first_new; t < tets_.size(); ++t) remove_tet(static_cast<std::uint32_t>(t));
+    for (std::uint32_t t : around) {
+      alive_[t] = 1;
+      for (std::uint32_t v : tets_[t]) incident_[v].push_back(t);
+    }
+    tets_.resize(first_new), refs_.resize(first_new), alive_.resize(first_new);
+    points_.pop_back(), freedom_.pop_back(), axis_.pop_back(), surface_.pop_back(), part_.pop_back();
+    removed_.pop_back(), incident_.pop_back();
+    return false;
+  }
+
   // The mesh without the contracted vertices (and with its indices renumbered).
   void write_back() {
     std::vector<std::uint32_t> renumber(points_.size());
@@ -657,7 +716,7 @@ class Improver {
       renumber[v] = static_cast<std::uint32_t>(mesh_.vertices.size());
       if (removed_[v]) continue;
       mesh_.vertices.push_back(points_[v]);
-      if (v < mesh_.vertex_refs.size()) vertex_refs.push_back(mesh_.vertex_refs[v]);
+      vertex_refs.push_back(v < mesh_.vertex_refs.size() ? mesh_.vertex_refs[v] : 0);  // 0 for split vertices
     }
     if (!mesh_.vertex_refs.empty()) mesh_.vertex_refs = std::move(vertex_refs);
     mesh_.tetrahedra.clear();

@@ -402,7 +402,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
                       " -> " + fixed(r.min_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
                       " edge removals, " + flats + std::to_string(r.face_flips) + " face flips, " +
                       std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) +
-                      " contractions, " + std::to_string(r.passes) + " passes)";
+                      " contractions, " + std::to_string(r.edge_splits) + " splits, " + std::to_string(r.passes) +
+                      " passes)";
       report(progress, "improve", 1.0, phase.outcome);
       if (note) note("improve: " + phase.outcome);
       result.phases.push_back(std::move(phase));
@@ -417,7 +418,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // remains, which FLAC3D cannot use and the sequential mesher does not make,
   // has the mesh made again with one thread.
   // (No scan when the sliver removal's minimum is above the bound already.)
-  if (options.threads != 1 && options.improve && result.improvement.min_dihedral_after < kFlatDegrees) {
+  if (threads > 1 && options.improve && result.improvement.min_dihedral_after < kFlatDegrees) {
     std::size_t flat = 0;
     const auto& v = result.mesh.vertices;
     for (const Tetrahedron& t : result.mesh.tetrahedra)
@@ -479,7 +480,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (result.below_5_at_hard_places > 0)
       m += ", " + std::to_string(result.below_5_at_hard_places) +
            " of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles";
-    if (elsewhere > 0 && options.threads != 1)
+    if (elsewhere > 0 && threads > 1)
       m += "; CGAL's parallel mesher leaves more slivers than the sequential one: try --threads 1";
     warn(m + "; geo-quality locates them");
   }
