@@ -30,6 +30,6 @@ target_include_directories(geotet_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_compile_definitions(geotet_common PUBLIC GEOTET_VERSION="${PROJECT_VERSION}")
 target_link_libraries(geotet_common
   PUBLIC CLI11::CLI11
-  PRIVATE CGAL::CGAL VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
+  PRIVATE CGAL::CGAL TBB::tbb VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOLegacy)
 
 add_subdirectory(src/mesher)

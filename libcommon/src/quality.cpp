@@ -5,6 +5,8 @@
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <sys/stat.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -627,16 +629,30 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
   } else {
     Tree tree(triangles.begin(), triangles.end());
     tree.accelerate_distance_queries();
-    double sum = 0;
+    // The surface vertices in first-use order, their distances in parallel
+    // (each in its own slot), summed in that order: the same result with
+    // any number of threads.
+    std::vector<std::uint32_t> surface_vertices;
+    std::vector<char> listed(mesh.vertices.size(), 0);
     for (const Triangle& t : mesh.triangles)
       for (std::uint32_t v : t) {
         if (v >= mesh.vertices.size()) throw Error("mesh triangle", "refers to a missing vertex");
-        if (!std::isnan(dist[v])) continue;
-        dist[v] = std::sqrt(CGAL::to_double(tree.squared_distance(cgal_point(mesh.vertices[v] - o)))) / diagonal;
-        report.max_distance = std::max(report.max_distance, dist[v]);
-        sum += dist[v];
-        ++report.surface_vertices;
+        if (!listed[v]) listed[v] = 1, surface_vertices.push_back(v);
       }
+    auto measure = [&](std::uint32_t v) {
+      dist[v] = std::sqrt(CGAL::to_double(tree.squared_distance(cgal_point(mesh.vertices[v] - o)))) / diagonal;
+    };
+    measure(surface_vertices.front());  // builds the tree's search structures before the threads share it
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(1, surface_vertices.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) measure(surface_vertices[i]);
+                      });
+    double sum = 0;
+    for (std::uint32_t v : surface_vertices) {
+      report.max_distance = std::max(report.max_distance, dist[v]);
+      sum += dist[v];
+    }
+    report.surface_vertices = surface_vertices.size();
     report.mean_distance = report.surface_vertices ? sum / static_cast<double>(report.surface_vertices) : 0.0;
     // Per stratum: the surface vertices its tetrahedra use, each once.
     std::vector<std::uint64_t> uses;

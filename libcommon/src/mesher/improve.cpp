@@ -13,6 +13,7 @@
 #include <unordered_set>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "geotet/geometry.hpp"
@@ -35,6 +36,7 @@ constexpr double kMaxProjection = 0.25;
 // A tetrahedron on a surface counts as flat when its height over its surface
 // faces is at most this times its longest edge.
 constexpr double kFlatHeight = 1e-6;
+constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -81,6 +83,7 @@ class Improver {
     tets_ = mesh.tetrahedra;
     refs_ = mesh.tetrahedron_refs;
     alive_.assign(tets_.size(), 1);
+    quality_.assign(tets_.size(), kUnknown);
     removed_.assign(points_.size(), 0);
     incident_.resize(points_.size());
     for (std::uint32_t t = 0; t < tets_.size(); ++t)
@@ -139,9 +142,19 @@ class Improver {
   }
 
  private:
+  // A tetrahedron's minimum dihedral angle, remembered until one of its
+  // vertices moves (each pass rescans every tetrahedron, and few change).
   double quality(std::uint32_t t) const {
-    const Tetrahedron& k = tets_[t];
-    return min_dihedral_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
+    double& q = quality_[t];
+    if (std::isnan(q)) {
+      const Tetrahedron& k = tets_[t];
+      q = min_dihedral_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
+    }
+    return q;
+  }
+  void move(std::uint32_t v, const Point& p) {
+    points_[v] = p;
+    for (std::uint32_t t : incident_[v]) quality_[t] = kUnknown;
   }
 
   // Every live tetrahedron's quality (180 for the dead), computed in parallel
@@ -187,8 +200,14 @@ class Improver {
       int ref;
       bool operator<(const FaceUse& o) const { return b != o.b ? b < o.b : c != o.c ? c < o.c : ref < o.ref; }
     };
+    // In parallel: each range of vertices lists the vertices to fix (the
+    // same set with any number of threads).
+    tbb::enumerable_thread_specific<std::vector<std::uint32_t>> to_fix;
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(n), 1024),
+                      [&](const tbb::blocked_range<std::uint32_t>& range) {
     std::vector<FaceUse> uses;
-    for (std::uint32_t a = 0; a < n; ++a) {
+    std::vector<std::uint32_t>& fix = to_fix.local();
+    for (std::uint32_t a = range.begin(); a != range.end(); ++a) {
       uses.clear();
       for (std::uint32_t t : incident_[a]) {
         const Tetrahedron& k = tets_[t];
@@ -208,10 +227,14 @@ class Improver {
         // Used once (the mesh's boundary) or by two strata (an interface): it must be a surface triangle.
         const bool bounding = j - i == 1 || uses[i].ref != uses[j - 1].ref;
         if (bounding && !surface_faces_.count(FaceKey(a, uses[i].b, uses[i].c)))
-          freedom_[a] = freedom_[uses[i].b] = freedom_[uses[i].c] = Freedom::fixed;
+          fix.insert(fix.end(), {a, uses[i].b, uses[i].c});
         i = j;
       }
     }
+                      });
+    to_fix.combine_each([&](const std::vector<std::uint32_t>& fix) {
+      for (std::uint32_t v : fix) freedom_[v] = Freedom::fixed;
+    });
 
     // Curves first: a vertex on a curve moves only along a straight one.
     std::vector<std::vector<std::size_t>> curve_edges(n);
@@ -225,8 +248,9 @@ class Improver {
     std::vector<std::vector<std::size_t>> triangles_at(n);
     for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
       for (std::uint32_t v : mesh_.triangles[t]) triangles_at[v].push_back(t);
-    for (std::uint32_t v = 0; v < n; ++v) {
-      if (freedom_[v] == Freedom::fixed) continue;
+    // Each vertex on its own (in parallel: on curved surfaces a closest-point query each).
+    auto classify = [&](std::uint32_t v) {
+      if (freedom_[v] == Freedom::fixed) return;
       const auto& ce = curve_edges[v];
       if (!ce.empty()) {
         freedom_[v] = Freedom::fixed;
@@ -237,10 +261,10 @@ class Improver {
           const Point d1 = points_[e1[0] == v ? e1[1] : e1[0]] - points_[v];
           if (parallel(d0, d1) && dot(d0, d1) < 0) freedom_[v] = Freedom::line, axis_[v] = unit(d0);
         }
-        continue;
+        return;
       }
       const auto& tt = triangles_at[v];
-      if (tt.empty()) continue;  // free, unless on an unlabelled boundary face (fixed above)
+      if (tt.empty()) return;  // free, unless on an unlabelled boundary face (fixed above)
       const int ref = mesh_.triangle_refs[tt.front()];
       bool one_surface = true, flat = true;
       Point normal{0, 0, 0};
@@ -270,7 +294,11 @@ class Improver {
       } else {
         freedom_[v] = Freedom::fixed;
       }
-    }
+    };
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(n), 512),
+                      [&](const tbb::blocked_range<std::uint32_t>& range) {
+                        for (std::uint32_t v = range.begin(); v != range.end(); ++v) classify(v);
+                      });
   }
 
   // The quality of the star of v with v at p: its worst tetrahedron's angle
@@ -365,7 +393,7 @@ class Improver {
       if (!improved) break;
     }
     if (best <= before + kMinGain) return false;
-    points_[v] = best_point;
+    move(v, best_point);
     return true;
   }
 
@@ -388,6 +416,7 @@ class Improver {
     tets_.push_back(k);
     refs_.push_back(ref);
     alive_.push_back(1);
+    quality_.push_back(kUnknown);
     for (std::uint32_t v : k) incident_[v].push_back(t);
   }
 
@@ -701,7 +730,7 @@ class Improver {
       alive_[t] = 1;
       for (std::uint32_t v : tets_[t]) incident_[v].push_back(t);
     }
-    tets_.resize(first_new), refs_.resize(first_new), alive_.resize(first_new);
+    tets_.resize(first_new), refs_.resize(first_new), alive_.resize(first_new), quality_.resize(first_new);
     points_.pop_back(), freedom_.pop_back(), axis_.pop_back(), surface_.pop_back(), part_.pop_back();
     removed_.pop_back(), incident_.pop_back();
     return false;
@@ -740,6 +769,7 @@ class Improver {
   std::vector<Tetrahedron> tets_;
   std::vector<int> refs_;
   std::vector<char> alive_;
+  mutable std::vector<double> quality_;  // quality(t) once known, else kUnknown
   std::vector<char> removed_;  // vertices contracted away
   std::vector<std::vector<std::uint32_t>> incident_;
   std::vector<Freedom> freedom_;
