@@ -4,7 +4,8 @@
 # with the paper's optimisers (--paper --threads 1); sizes graded inside the
 # strata (--cell-size 3xSIZE --facet-size SIZE --grade 0.3) beside the uniform
 # size; and TetGen (Debian's tetgen, when installed) on the same surfaces and
-# regions with a volume bound for a similar count (-pq1.414Aa). Prints one
+# regions with a volume bound for a similar count (-pq1.414Aa), and asked for
+# our 12-degree minimum dihedral angle as well (-pq1.414/12Aa). Prints one
 # table: wall time, tetrahedra per second, peak memory, dihedral angle range,
 # tetrahedra under 10 degrees, and the worst stratum volume error (each
 # stratum's error below the table).
@@ -56,28 +57,35 @@ if command -v tetgen >/dev/null && command -v python3 >/dev/null; then
   tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"
   made=$(awk 'NR == 1 { print $1 }' "$WORK/tg.1.ele")
   bound=$(awk -v b="$bound" -v made="$made" -v n="$tets" 'BEGIN { printf "%.6g", b * made / n }')
-  best=""
-  for ((i = 0; i < REPEAT; i++)); do  # the fastest of REPEAT runs, as for geo-mesh
-    t0=$(date +%s.%N)
-    if $have_time; then
-      /usr/bin/time -v -o "$WORK/tg.time.try" tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"
-    else
-      tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"; : >"$WORK/tg.time.try"
-    fi
-    t1=$(date +%s.%N)
-    if [ -z "$best" ] || awk -v a="$t0" -v b="$t1" -v best="$best" 'BEGIN { exit !(b - a < best) }'; then
-      best=$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')
-      start=$t0 end=$t1
-      mv "$WORK/tg.time.try" "$WORK/tg.time"
-    fi
-  done
-  read -r t_tets t_lo t_hi t_under t_worst < <(python3 "$here/bench/tetgen_compare.py" report "$WORK/tg.1.node" \
-    "$WORK/tg.1.ele" "${MODEL%.gtc}.volumes")
-  peak=$(awk '/Maximum resident set size/ { printf "%.0f MB", $NF / 1024 }' "$WORK/tg.time")
-  tetgen_row=$(awk -v a="$start" -v b="$end" -v n="$t_tets" -v peak="${peak:-n/a}" -v lo="$t_lo" -v hi="$t_hi" \
-    -v u="$t_under" -v w="$t_worst" -v bound="$bound" 'BEGIN {
-      printf "| %-34s | %8.1f | %8s | %8.0f | %7s | %6s | %6s | %6s | %8s |", "tetgen -pq1.414A -a" bound, b - a, n,
-        n / (b - a), peak, lo, hi, u, w }')
+  # The fastest of REPEAT runs with quality switch $1 (as for geo-mesh); prints the table row.
+  tetgen_best() {
+    local quality=$1 best="" start end t0 t1
+    for ((i = 0; i < REPEAT; i++)); do
+      t0=$(date +%s.%N)
+      if $have_time; then
+        /usr/bin/time -v -o "$WORK/tg.time.try" tetgen -p"$quality"AQ -a"$bound" "$WORK/tg.poly"
+      else
+        tetgen -p"$quality"AQ -a"$bound" "$WORK/tg.poly"; : >"$WORK/tg.time.try"
+      fi
+      t1=$(date +%s.%N)
+      if [ -z "$best" ] || awk -v a="$t0" -v b="$t1" -v best="$best" 'BEGIN { exit !(b - a < best) }'; then
+        best=$(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }')
+        start=$t0 end=$t1
+        mv "$WORK/tg.time.try" "$WORK/tg.time"
+      fi
+    done
+    read -r t_tets t_lo t_hi t_under t_worst < <(python3 "$here/bench/tetgen_compare.py" report "$WORK/tg.1.node" \
+      "$WORK/tg.1.ele" "${MODEL%.gtc}.volumes")
+    peak=$(awk '/Maximum resident set size/ { printf "%.0f MB", $NF / 1024 }' "$WORK/tg.time")
+    awk -v a="$start" -v b="$end" -v n="$t_tets" -v peak="${peak:-n/a}" -v lo="$t_lo" -v hi="$t_hi" \
+      -v u="$t_under" -v w="$t_worst" -v label="tetgen -p${quality}A -a$bound" 'BEGIN {
+        printf "| %-34s | %8.1f | %8s | %8.0f | %7s | %6s | %6s | %6s | %8s |", label, b - a, n,
+          n / (b - a), peak, lo, hi, u, w }'
+  }
+  tetgen_row=$(tetgen_best q1.414)
+  # TetGen asked for our minimum angle too (-q radius-edge/min dihedral): about as
+  # many tetrahedra more as its angle costs it.
+  tetgen_row+=$'\n'$(tetgen_best q1.414/12)
 fi
 echo
 header

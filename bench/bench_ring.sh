@@ -46,12 +46,12 @@ for model in A1 A2; do
   names+=("${model}_cgal")
 done
 [ ${#names[@]} -gt 0 ] || exit 0
-echo "geo-mesh on RING models A1 and A2, default sizes, one thread, $(nproc) cores"
+echo "geo-mesh on RING models A1 and A2, default sizes, one thread unless said, $(nproc) cores"
 echo
 header
 for name in "${names[@]}"; do
   case $name in
-    *_default) label="${name%%_*} defaults" ;;
+    *_default) label="${name%%_*} defaults --threads 1" ;;
     *_threads2) label="${name%%_*} defaults --threads 2" ;;
     *_novoxels) label="${name%%_*} defaults, no voxel grid" ;;
     *_paper) label="${name%%_*} --paper" ;;
