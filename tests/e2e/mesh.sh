@@ -25,6 +25,11 @@ expect_in stdin.mesh "Tetrahedra"
 # Two threads: a valid mesh (not necessarily the same).
 run 0 geo-mesh --threads 2 --cell-size 20 "$TESTDATA/layercake.gtc" -o parallel.mesh
 expect_in parallel.mesh "Tetrahedra"
+# Every option at its default (every core, CGAL's parallel mesher): the faulted
+# model with its thin layers keeps 10 degrees and every stratum's volume.
+run 0 geo-mesh "$TESTDATA/faulted.gtc" -o defaults.mesh
+run 0 geo-quality defaults.mesh --against "$TESTDATA/faulted.gtc" --require 'min_dihedral>=10'
+expect_in out "Result: PASS"
 
 # The sliver removal reports what it did; --no-improve leaves CGAL's mesh.
 run 0 geo-mesh -v --cell-size 12 --improve-angle 14 --improve-passes 5 "$TESTDATA/layercake.gtc" -o improved.mesh
