@@ -200,14 +200,13 @@ class Improver {
       int ref;
       bool operator<(const FaceUse& o) const { return b != o.b ? b < o.b : c != o.c ? c < o.c : ref < o.ref; }
     };
-    // In parallel: each range of vertices lists the vertices to fix (the
-    // same set with any number of threads).
+    // In parallel: each thread lists the vertices to fix (the same set with
+    // any number of threads).
+    tbb::enumerable_thread_specific<std::vector<FaceUse>> uses_of;
     tbb::enumerable_thread_specific<std::vector<std::uint32_t>> to_fix;
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(n), 1024),
-                      [&](const tbb::blocked_range<std::uint32_t>& range) {
-    std::vector<FaceUse> uses;
-    std::vector<std::uint32_t>& fix = to_fix.local();
-    for (std::uint32_t a = range.begin(); a != range.end(); ++a) {
+    for_each_vertex(n, [&](std::uint32_t a) {
+      std::vector<FaceUse>& uses = uses_of.local();
+      std::vector<std::uint32_t>& fix = to_fix.local();
       uses.clear();
       for (std::uint32_t t : incident_[a]) {
         const Tetrahedron& k = tets_[t];
@@ -230,8 +229,7 @@ class Improver {
           fix.insert(fix.end(), {a, uses[i].b, uses[i].c});
         i = j;
       }
-    }
-                      });
+    });
     to_fix.combine_each([&](const std::vector<std::uint32_t>& fix) {
       for (std::uint32_t v : fix) freedom_[v] = Freedom::fixed;
     });
@@ -248,8 +246,8 @@ class Improver {
     std::vector<std::vector<std::size_t>> triangles_at(n);
     for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
       for (std::uint32_t v : mesh_.triangles[t]) triangles_at[v].push_back(t);
-    // Each vertex on its own (in parallel: on curved surfaces a closest-point query each).
-    auto classify = [&](std::uint32_t v) {
+    // Each vertex on its own, in parallel (on curved surfaces a closest-point query each).
+    for_each_vertex(n, [&](std::uint32_t v) {
       if (freedom_[v] == Freedom::fixed) return;
       const auto& ce = curve_edges[v];
       if (!ce.empty()) {
@@ -294,10 +292,16 @@ class Improver {
       } else {
         freedom_[v] = Freedom::fixed;
       }
-    };
+    });
+  }
+
+  // f(v) for every vertex v < n, in parallel: f may write only v's own
+  // slots and thread-local lists.
+  template <class F>
+  static void for_each_vertex(std::size_t n, const F& f) {
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(n), 512),
                       [&](const tbb::blocked_range<std::uint32_t>& range) {
-                        for (std::uint32_t v = range.begin(); v != range.end(); ++v) classify(v);
+                        for (std::uint32_t v = range.begin(); v != range.end(); ++v) f(v);
                       });
   }
 
