@@ -37,6 +37,11 @@ constexpr double kMaxProjection = 0.25;
 // faces is at most this times its longest edge.
 constexpr double kFlatHeight = 1e-6;
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+// Edge splits add vertices: at most this share of the mesh's vertices (and at
+// least kMinSplits), a guard against a region that keeps asking for more
+// (measured: 16 splits on the faulted model's 17k vertices, 39 on hardcorner's 3k).
+constexpr double kMaxSplitShare = 0.02;
+constexpr std::size_t kMinSplits = 64;
 
 std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
@@ -94,6 +99,8 @@ class Improver {
   ImproveReport run() {
     ImproveReport report;
     report.min_dihedral_before = worst(&report.slivers_before);
+    const std::size_t max_splits =
+        std::max(kMinSplits, static_cast<std::size_t>(kMaxSplitShare * static_cast<double>(points_.size())));
     for (int pass = 0; pass < options_.max_passes; ++pass) {
       const std::vector<double> q_all = qualities();
       std::vector<std::pair<double, std::uint32_t>> slivers;
@@ -131,7 +138,7 @@ class Improver {
         }
         // What is left mostly leans on two fixed vertices of a feature curve:
         // a new vertex inside the stratum, placed by smoothing, splits it.
-        if (try_edge_splits(t)) ++report.edge_splits, ++changes;
+        if (report.edge_splits < max_splits && try_edge_splits(t)) ++report.edge_splits, ++changes;
       }
       if (changes == 0) break;
     }
