@@ -10,6 +10,7 @@
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
 #include "geotet/text_reader.hpp"
+#include "buffered_writer.hpp"
 
 namespace geotet {
 
@@ -252,60 +253,16 @@ std::vector<TetSign> signs_of(const TetMesh& mesh, const std::string& source, bo
   return signs;
 }
 
-// Output through a buffer with std::to_chars: the grid is most of the run time.
-class GridWriter {
- public:
-  explicit GridWriter(std::ostream& out) : out_(out) { buffer_.reserve(kFlushAt + 256); }
-  ~GridWriter() { flush(); }
-  GridWriter(const GridWriter&) = delete;
-  GridWriter& operator=(const GridWriter&) = delete;
+using GridWriter = BufferedWriter;
 
-  GridWriter& operator<<(std::string_view text) {
-    buffer_.append(text);
-    maybe_flush();
-    return *this;
+// Ids 20 a line, each line starting with a blank, no blank lines.
+void write_id_list(GridWriter& w, const std::vector<std::uint32_t>& ids) {
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    w << ' ';
+    w.number(ids[i]);
+    if (i % 20 == 19 || i + 1 == ids.size()) w << '\n';
   }
-  GridWriter& operator<<(char c) {
-    buffer_.push_back(c);
-    return *this;
-  }
-  GridWriter& number(std::uint64_t value) {
-    char digits[24];
-    auto [end, ec] = std::to_chars(digits, digits + sizeof digits, value);
-    (void)ec;
-    buffer_.append(digits, end);
-    return *this;
-  }
-  // Shortest text that reads back as the same double.
-  GridWriter& real(double value) {
-    char digits[32];
-    auto [end, ec] = std::to_chars(digits, digits + sizeof digits, value);
-    (void)ec;
-    buffer_.append(digits, end);
-    return *this;
-  }
-  // Ids 20 a line, each line starting with a blank, no blank lines.
-  void id_list(const std::vector<std::uint32_t>& ids) {
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      buffer_.push_back(' ');
-      number(ids[i]);
-      if (i % 20 == 19 || i + 1 == ids.size()) *this << '\n';
-      maybe_flush();
-    }
-  }
-  void maybe_flush() {
-    if (buffer_.size() >= kFlushAt) flush();
-  }
-  void flush() {
-    out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-    buffer_.clear();
-  }
-
- private:
-  static constexpr std::size_t kFlushAt = 1 << 16;
-  std::ostream& out_;
-  std::string buffer_;
-};
+}
 
 // A group name FLAC3D and meshio can read inside double quotes.
 std::string group_name(const std::string& name, std::vector<std::string>& warnings) {
@@ -361,7 +318,7 @@ void write_groups(GridWriter& w, const char* keyword, const NamedGroups& groups,
   for (std::size_t g = 0; g < groups.names.size(); ++g) {
     if (groups.members[g].empty()) continue;  // never an empty group (meshio cannot read one)
     w << keyword << " \"" << groups.names[g] << "\" SLOT " << slot_text << '\n';
-    w.id_list(groups.members[g]);
+    write_id_list(w, groups.members[g]);
     summary.push_back({groups.names[g], summary_slot, groups.members[g].size()});
   }
 }

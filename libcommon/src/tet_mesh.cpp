@@ -4,11 +4,13 @@
 #include <charconv>
 #include <iostream>
 #include <fstream>
-#include <iomanip>
 #include <limits>
+#include <string>
+#include <string_view>
 
 #include "geotet/error.hpp"
 #include "geotet/text_reader.hpp"
+#include "buffered_writer.hpp"
 
 namespace geotet {
 
@@ -187,29 +189,33 @@ TetMesh read_medit_file(const std::string& path, const MeshReadOptions& options)
 }
 
 void write_medit(std::ostream& out, const TetMesh& mesh) {
-  out << "MeshVersionFormatted 2\n";
-  out << "# written by GeoTet " << GEOTET_VERSION << "\n";
-  for (const auto& [id, name] : mesh.subdomain_names) out << "# subdomain " << id << ' ' << name << '\n';
-  for (const auto& [id, name] : mesh.surface_names) out << "# surface " << id << ' ' << name << '\n';
-  out << "Dimension 3\n";
-  out << std::setprecision(std::numeric_limits<double>::max_digits10);
-  out << "Vertices\n" << mesh.vertices.size() << '\n';
+  BufferedWriter w(out);
+  w << "MeshVersionFormatted 2\n# written by GeoTet " << GEOTET_VERSION << '\n';
+  for (const auto& [id, name] : mesh.subdomain_names) (w << "# subdomain ").integer(id) << ' ' << name << '\n';
+  for (const auto& [id, name] : mesh.surface_names) (w << "# surface ").integer(id) << ' ' << name << '\n';
+  w << "Dimension 3\nVertices\n";
+  w.number(mesh.vertices.size()) << '\n';
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Point& p = mesh.vertices[i];
-    out << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << (i < mesh.vertex_refs.size() ? mesh.vertex_refs[i] : 0) << '\n';
+    // Doubles as an ostream with precision 17 writes them (the files of earlier versions, byte for byte).
+    w.real_17g(p[0]) << ' ';
+    w.real_17g(p[1]) << ' ';
+    w.real_17g(p[2]) << ' ';
+    w.integer(i < mesh.vertex_refs.size() ? mesh.vertex_refs[i] : 0) << '\n';
   }
-  auto write_section = [&out](const char* name, const auto& elements, const std::vector<int>& refs) {
+  auto write_section = [&w](const char* name, const auto& elements, const std::vector<int>& refs) {
     if (elements.empty()) return;
-    out << name << '\n' << elements.size() << '\n';
+    w << name << '\n';
+    w.number(elements.size()) << '\n';
     for (std::size_t i = 0; i < elements.size(); ++i) {
-      for (std::uint32_t v : elements[i]) out << v + 1 << ' ';
-      out << (i < refs.size() ? refs[i] : 0) << '\n';
+      for (std::uint32_t v : elements[i]) w.number(static_cast<std::uint64_t>(v) + 1) << ' ';
+      w.integer(i < refs.size() ? refs[i] : 0) << '\n';
     }
   };
   write_section("Edges", mesh.edges, mesh.edge_refs);
   write_section("Triangles", mesh.triangles, mesh.triangle_refs);
   write_section("Tetrahedra", mesh.tetrahedra, mesh.tetrahedron_refs);
-  out << "End\n";
+  w << "End\n";
 }
 
 }  // namespace geotet
