@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   app.add_flag("--odt", o.odt.enabled, "Run CGAL's ODT smoother");
   app.add_flag("--lloyd", o.lloyd.enabled, "Run CGAL's Lloyd smoother");
   app.add_flag("--perturb,!--no-perturb", o.perturb.enabled, "Run (or not) CGAL's sliver perturber (default off: slow, and our sliver removal does better)");
-  app.add_flag("--exude,!--no-exude", o.exude.enabled, "Run (or not) the sliver exuder (default on)");
+  app.add_flag("--exude,!--no-exude", o.exude.enabled, "Run (or not) the sliver exuder (default on; with several threads only when --exude-time is given)");
   app.add_flag("--improve,!--no-improve", o.improve,
                "Run (or not) our sliver removal after CGAL's optimisers: flips and smoothing (default on)");
   app.add_option("--improve-angle", o.improvement.target_angle,
