@@ -47,16 +47,7 @@ run graded1 --threads 1 --cell-size "$(awk -v s="$SIZE" 'BEGIN { print 3 * s }')
 # volume over geo-mesh's count (one thread) to give about as many.
 tetgen_row=""
 if command -v tetgen >/dev/null && command -v python3 >/dev/null; then
-  volume=$(awk '{ v += $2 } END { print v }' "${MODEL%.gtc}.volumes")
-  tets=$(awk '/tetrahedra, .* triangles, .* feature edges in/ { print $4 }' "$WORK/default1.err")
-  bound=$(awk -v v="$volume" -v n="$tets" 'BEGIN { printf "%.6g", v / n }')
-  python3 "$here/bench/tetgen_compare.py" poly "$MODEL" "$WORK/tg.poly"
-  # -a bounds the largest volume, so TetGen makes about twice as many; one
-  # run to see how many, and the bound scaled for a similar count (TetGen's
-  # rate per tetrahedron depends on the count: 132k/s at 290k, 171k/s at 527k).
-  tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly"
-  made=$(awk 'NR == 1 { print $1 }' "$WORK/tg.1.ele")
-  bound=$(awk -v b="$bound" -v made="$made" -v n="$tets" 'BEGIN { printf "%.6g", b * made / n }')
+  bound=$(tetgen_bound "$(awk '/tetrahedra, .* triangles, .* feature edges in/ { print $4 }' "$WORK/default1.err")")
   # The fastest of REPEAT runs with quality switch $1 (as for geo-mesh); prints the table row.
   tetgen_best() {
     local quality=$1 best="" start end t0 t1

@@ -24,14 +24,9 @@ trap 'rm -rf "$WORK"' EXIT
 now() { date +%s.%N; }
 count_tets() { awk '/^Tetrahedra/ { getline; print; exit }' "$1"; }
 
-python3 "$here/bench/tetgen_compare.py" poly "$MODEL" "$WORK/tg.poly"
+. "$here/bench/lib_mesh.sh"
 "$BIN/geo-mesh" "$MODEL" --cell-size "$SIZE" --threads 2 -q -o "$WORK/gm.mesh"
-volume=$(awk '{ v += $2 } END { print v }' "${MODEL%.gtc}.volumes")
-tets=$(count_tets "$WORK/gm.mesh")
-bound=$(awk -v v="$volume" -v n="$tets" 'BEGIN { printf "%.6g", v / n }')
-tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly" >/dev/null 2>&1
-bound=$(awk -v b="$bound" -v made="$(awk 'NR == 1 { print $1 }' "$WORK/tg.1.ele")" -v n="$tets" \
-  'BEGIN { printf "%.6g", b * made / n }')
+bound=$(tetgen_bound "$(count_tets "$WORK/gm.mesh")")  # about as many as geo-mesh with two threads
 
 : >"$WORK/rates"
 for ((round = 0; round < ROUNDS; round++)); do

@@ -1,5 +1,6 @@
-# Shared by the geo-mesh benchmarks (bench_mesh.sh, bench_ring.sh): run one
-# geo-mesh configuration and print its table row. Expects BIN, MODEL, WORK and
+# Shared by the geo-mesh benchmarks (bench_mesh.sh, bench_ring.sh,
+# bench_tetgen_rate.sh): run one geo-mesh configuration and print its table
+# row; TetGen's volume bound for a similar count. Expects BIN, MODEL, WORK and
 # SIZE (empty: the model's default sizes) to be set by the caller.
 
 have_time=false
@@ -88,4 +89,19 @@ phases() {
       sed -E 's/^geo-mesh: ([a-z]+): ([0-9.]+) s.*/\1 \2/' | tr '\n' ' '
     echo
   done
+}
+
+# tetgen_bound TETS: writes $WORK/tg.poly from $MODEL (its surfaces and
+# regions) and prints a TetGen volume bound (-a) that gives about TETS
+# tetrahedra: the model's volume over TETS, scaled after one run by how many
+# TetGen made (-a bounds the largest volume, so it makes about twice as many,
+# and its rate per tetrahedron depends on the count).
+tetgen_bound() {
+  local tets=$1 volume bound made
+  volume=$(awk '{ v += $2 } END { print v }' "${MODEL%.gtc}.volumes")
+  bound=$(awk -v v="$volume" -v n="$tets" 'BEGIN { printf "%.6g", v / n }')
+  python3 "$here/bench/tetgen_compare.py" poly "$MODEL" "$WORK/tg.poly"
+  tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly" >/dev/null 2>&1
+  made=$(awk 'NR == 1 { print $1 }' "$WORK/tg.1.ele")
+  awk -v b="$bound" -v made="$made" -v n="$tets" 'BEGIN { printf "%.6g", b * made / n }'
 }

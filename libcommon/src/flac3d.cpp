@@ -253,10 +253,8 @@ std::vector<TetSign> signs_of(const TetMesh& mesh, const std::string& source, bo
   return signs;
 }
 
-using GridWriter = BufferedWriter;
-
 // Ids 20 a line, each line starting with a blank, no blank lines.
-void write_id_list(GridWriter& w, const std::vector<std::uint32_t>& ids) {
+void write_id_list(BufferedWriter& w, const std::vector<std::uint32_t>& ids) {
   for (std::size_t i = 0; i < ids.size(); ++i) {
     w << ' ';
     w.number(ids[i]);
@@ -313,7 +311,7 @@ int legacy_slot(const std::string& slot) {
   return value;
 }
 
-void write_groups(GridWriter& w, const char* keyword, const NamedGroups& groups, const std::string& slot_text,
+void write_groups(BufferedWriter& w, const char* keyword, const NamedGroups& groups, const std::string& slot_text,
                   std::vector<Flac3dGroup>& summary, const std::string& summary_slot) {
   for (std::size_t g = 0; g < groups.names.size(); ++g) {
     if (groups.members[g].empty()) continue;  // never an empty group (meshio cannot read one)
@@ -408,7 +406,7 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
     summary.faces = face_vertices.size();
   }
 
-  GridWriter w(out);
+  BufferedWriter w(out);
   w << "* FLAC3D " << (options.legacy ? "5 " : "") << "grid produced by " << options.producer << '\n';
   w << "* GRIDPOINTS\n";
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
