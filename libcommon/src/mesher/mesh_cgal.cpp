@@ -74,19 +74,28 @@ class Domain : public CgalDomain {
   // names these functor types (MD::Construct_intersection), so they are
   // types of this class; its 5.5 refinement calls only construct_intersection,
   // its optimisers both.
-  template <class Result, class CgalFunctor>
-  struct NothingInClearVoxels {
+  struct Construct_intersection {
     const Domain& domain;
-    CgalFunctor cgal;
+    CgalDomain::Construct_intersection cgal;
+    Intersection operator()(const Segment_3& s) const {
+      if (domain.segment_is_clear(s)) return Intersection();
+      return domain.segment_intersection(s, cgal);
+    }
     template <class Query>
-    Result operator()(const Query& q) const {
-      if constexpr (std::is_same_v<Query, Segment_3>)
-        if (domain.segment_is_clear(q)) return Result();
+    Intersection operator()(const Query& q) const {
       return cgal(q);
     }
   };
-  using Construct_intersection = NothingInClearVoxels<Intersection, CgalDomain::Construct_intersection>;
-  using Do_intersect_surface = NothingInClearVoxels<Surface_patch, CgalDomain::Do_intersect_surface>;
+  struct Do_intersect_surface {
+    const Domain& domain;
+    CgalDomain::Do_intersect_surface cgal;
+    template <class Query>
+    Surface_patch operator()(const Query& q) const {
+      if constexpr (std::is_same_v<Query, Segment_3>)
+        if (domain.segment_is_clear(q)) return Surface_patch();
+      return cgal(q);
+    }
+  };
   Construct_intersection construct_intersection_object() const {
     return {*this, CgalDomain::construct_intersection_object()};
   }
@@ -126,6 +135,27 @@ class Domain : public CgalDomain {
     return locator_ &&
            locator_->box_is_clear(geotet::Point{a.x(), a.y(), a.z()}, geotet::Point{b.x(), b.y(), b.z()});
   }
+  // The point where a segment meets a surface: the same triangle as CGAL's
+  // (the tree's traversal stops at the first triangle the exact predicate
+  // says the segment meets, in both), the point on it in doubles. CGAL's
+  // robust construction computes it in intervals and falls back to exact
+  // rationals (GMP) where a coordinate of the result is near zero, which is
+  // every point on a model side at x, y or z = 0: measured on the faulted
+  // testdata model with two threads, GMP took a tenth of the run. Nearly
+  // parallel segments, where the point is ill-conditioned, keep CGAL's.
+  Intersection segment_intersection(const Segment_3& s, const CgalDomain::Construct_intersection& cgal) const {
+    const auto id = aabb_tree().any_intersected_primitive(s);
+    if (!id) return Intersection();
+    const K::Triangle_3 t = Primitive_type<Polyhedron>::datum(*id);
+    const K::Vector_3 normal = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
+    const K::Vector_3 along = s.target() - s.source();
+    const double den = normal * along;
+    if (!(std::abs(den) > kMinSine * std::sqrt(normal.squared_length() * along.squared_length()))) return cgal(s);
+    const double at = std::clamp((normal * (t[0] - s.source())) / den, 0.0, 1.0);
+    return Intersection(s.source() + at * along, index_from_surface_patch_index(make_surface_index(*id)), 2);
+  }
+  static constexpr double kMinSine = 1e-6;  // of the angle between segment and triangle
+
   std::unique_ptr<const VoxelLocator> locator_;
 };
 using Index = Domain::Index;
