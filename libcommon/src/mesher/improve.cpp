@@ -9,8 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
-#include <unordered_set>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -18,6 +16,7 @@
 
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
+#include "flat_map.hpp"
 
 namespace geotet {
 
@@ -51,16 +50,21 @@ std::uint64_t edge_key(std::uint32_t a, std::uint32_t b) {
 struct FaceKey {
   std::array<std::uint32_t, 3> v;
   FaceKey(std::uint32_t a, std::uint32_t b, std::uint32_t c) : v{a, b, c} { std::sort(v.begin(), v.end()); }
-  bool operator==(const FaceKey& o) const { return v == o.v; }
+  bool operator==(const FaceKey& o) const { return v[0] == o.v[0] && v[1] == o.v[1] && v[2] == o.v[2]; }
+  bool operator!=(const FaceKey& o) const { return !(*this == o); }
 };
 struct FaceHash {
-  std::size_t operator()(const FaceKey& f) const {
-    std::uint64_t h = f.v[0];
-    h = h * 0x9E3779B97F4A7C15ull ^ f.v[1];
-    h = h * 0x9E3779B97F4A7C15ull ^ f.v[2];
-    return static_cast<std::size_t>(h ^ (h >> 29));
+  std::uint64_t operator()(const FaceKey& f) const {
+    return detail::mix64((static_cast<std::uint64_t>(f.v[0]) << 32 | f.v[1]) ^ detail::mix64(f.v[2]));
   }
 };
+struct EdgeHash {
+  std::uint64_t operator()(std::uint64_t key) const { return detail::mix64(key); }
+};
+// Keys no edge or face has (vertex ids are below the largest uint32).
+constexpr std::uint64_t kNoEdge = ~std::uint64_t{0};
+const FaceKey kNoFace{~0u, ~0u, ~0u};
+using EdgeSet = detail::FlatMap<std::uint64_t, char, EdgeHash>;
 
 // How a vertex may move.
 enum class Freedom : std::uint8_t {
@@ -81,6 +85,33 @@ bool parallel(const Point& a, const Point& b) {
   return na > 0 && nb > 0 && norm(cross(a, b)) <= kFlatTolerance * na * nb;
 }
 
+// The elements (edges, triangles) at each vertex, in one array: those of
+// vertex v are items[start[v]] to items[start[v + 1] - 1], in element order.
+struct VertexLists {
+  struct View {
+    const std::size_t* first;
+    const std::size_t* last;
+    const std::size_t* begin() const { return first; }
+    const std::size_t* end() const { return last; }
+    std::size_t size() const { return static_cast<std::size_t>(last - first); }
+    bool empty() const { return first == last; }
+    std::size_t operator[](std::size_t i) const { return first[i]; }
+    std::size_t front() const { return *first; }
+  };
+  template <class Element>
+  VertexLists(std::size_t vertices, const std::vector<Element>& elements) : start(vertices + 1, 0) {
+    for (const Element& e : elements)
+      for (std::uint32_t v : e) ++start[v + 1];
+    for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
+    items.resize(start.back());
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < elements.size(); ++i)
+      for (std::uint32_t v : elements[i]) items[next[v]++] = i;
+  }
+  View operator[](std::size_t v) const { return {items.data() + start[v], items.data() + start[v + 1]}; }
+  std::vector<std::size_t> start, items;
+};
+
 class Improver {
  public:
   Improver(TetMesh& mesh, const SurfaceIndex* surfaces, const ImproveOptions& options)
@@ -90,7 +121,12 @@ class Improver {
     alive_.assign(tets_.size(), 1);
     quality_.assign(tets_.size(), kUnknown);
     removed_.assign(points_.size(), 0);
+    // Each list allocated once, at its final size.
+    std::vector<std::uint32_t> count(points_.size(), 0);
+    for (const Tetrahedron& k : tets_)
+      for (std::uint32_t v : k) ++count[v];
     incident_.resize(points_.size());
+    for (std::size_t v = 0; v < points_.size(); ++v) incident_[v].reserve(count[v]);
     for (std::uint32_t t = 0; t < tets_.size(); ++t)
       for (std::uint32_t v : tets_[t]) incident_[v].push_back(t);
     classify_vertices();
@@ -196,9 +232,12 @@ class Improver {
     part_.assign(n, 0);
     // Faces of the mesh that are on a surface, or on its boundary or an
     // interface without a surface triangle (kept fixed, to be safe).
+    surface_faces_.reserve(mesh_.triangles.size());
+    surface_edges_.reserve(3 * mesh_.triangles.size() / 2 + mesh_.edges.size());
+    curve_edges_.reserve(mesh_.edges.size());
     for (const Triangle& t : mesh_.triangles) {
-      surface_faces_.emplace(FaceKey(t[0], t[1], t[2]), static_cast<std::size_t>(&t - mesh_.triangles.data()));
-      for (int i = 0; i < 3; ++i) surface_edges_.insert(edge_key(t[i], t[(i + 1) % 3]));
+      surface_faces_.insert(FaceKey(t[0], t[1], t[2]), static_cast<std::size_t>(&t - mesh_.triangles.data()));
+      for (int i = 0; i < 3; ++i) surface_edges_.insert(edge_key(t[i], t[(i + 1) % 3]), 1);
     }
     // Each face is counted at its smallest vertex, among that vertex's
     // tetrahedra (a hash map of all faces took 0.6 s at 250k tetrahedra).
@@ -232,7 +271,7 @@ class Improver {
         while (j < uses.size() && uses[j].b == uses[i].b && uses[j].c == uses[i].c) ++j;
         // Used once (the mesh's boundary) or by two strata (an interface): it must be a surface triangle.
         const bool bounding = j - i == 1 || uses[i].ref != uses[j - 1].ref;
-        if (bounding && !surface_faces_.count(FaceKey(a, uses[i].b, uses[i].c)))
+        if (bounding && !surface_faces_.contains(FaceKey(a, uses[i].b, uses[i].c)))
           fix.insert(fix.end(), {a, uses[i].b, uses[i].c});
         i = j;
       }
@@ -242,17 +281,12 @@ class Improver {
     });
 
     // Curves first: a vertex on a curve moves only along a straight one.
-    std::vector<std::vector<std::size_t>> curve_edges(n);
-    for (std::size_t e = 0; e < mesh_.edges.size(); ++e) {
-      const Edge& edge = mesh_.edges[e];
-      surface_edges_.insert(edge_key(edge[0], edge[1]));
-      curve_edges_.insert(edge_key(edge[0], edge[1]));
-      curve_edges[edge[0]].push_back(e);
-      curve_edges[edge[1]].push_back(e);
+    for (const Edge& edge : mesh_.edges) {
+      surface_edges_.insert(edge_key(edge[0], edge[1]), 1);
+      curve_edges_.insert(edge_key(edge[0], edge[1]), 1);
     }
-    std::vector<std::vector<std::size_t>> triangles_at(n);
-    for (std::size_t t = 0; t < mesh_.triangles.size(); ++t)
-      for (std::uint32_t v : mesh_.triangles[t]) triangles_at[v].push_back(t);
+    const VertexLists curve_edges(n, mesh_.edges);
+    const VertexLists triangles_at(n, mesh_.triangles);
     // Each vertex on its own, in parallel (on curved surfaces a closest-point query each).
     for_each_vertex(n, [&](std::uint32_t v) {
       if (freedom_[v] == Freedom::fixed) return;
@@ -449,7 +483,7 @@ class Improver {
     const Tetrahedron k = tets_[t];
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
-        if (surface_edges_.count(edge_key(k[i], k[j])) == static_cast<std::size_t>(on_surface) &&
+        if (surface_edges_.contains(edge_key(k[i], k[j])) == on_surface &&
             remove_edge(k[i], k[j]))
           return true;
     return false;
@@ -466,11 +500,11 @@ class Improver {
     std::size_t found = around.size(), faces = 0;
     for (std::size_t i = 0; i < around.size(); ++i) {
       const std::array<std::uint32_t, 2> other = opposite(around[i], a, b);
-      const auto f0 = surface_faces_.find(FaceKey(a, b, other[0]));
-      const auto f1 = surface_faces_.find(FaceKey(a, b, other[1]));
-      faces += (f0 != surface_faces_.end()) + (f1 != surface_faces_.end());
-      if (f0 == surface_faces_.end() || f1 == surface_faces_.end()) continue;
-      if (mesh_.triangle_refs[f0->second] != mesh_.triangle_refs[f1->second] || found != around.size())
+      const std::size_t* f0 = surface_faces_.find(FaceKey(a, b, other[0]));
+      const std::size_t* f1 = surface_faces_.find(FaceKey(a, b, other[1]));
+      faces += (f0 != nullptr) + (f1 != nullptr);
+      if (!f0 || !f1) continue;
+      if (mesh_.triangle_refs[*f0] != mesh_.triangle_refs[*f1] || found != around.size())
         return around.size();
       double longest = 0;
       const Tetrahedron& k = tets_[around[i]];
@@ -500,8 +534,8 @@ class Improver {
   // triangles at ab then become the flat one's other two faces, in the same
   // plane, and the new tetrahedra are all of the stratum across.
   bool remove_edge(std::uint32_t a, std::uint32_t b) {
-    const bool on_surface = surface_edges_.count(edge_key(a, b)) > 0;
-    if (on_surface && curve_edges_.count(edge_key(a, b))) return false;
+    const bool on_surface = surface_edges_.contains(edge_key(a, b));
+    if (on_surface && curve_edges_.contains(edge_key(a, b))) return false;
     const std::vector<std::uint32_t> around = tets_with(a, b);
     const std::size_t n = around.size();
     if (on_surface && n == 1 && flat_on_surface(a, b, around) == 0) {
@@ -519,7 +553,26 @@ class Improver {
     // The cycle comes from which tetrahedra share a vertex, its direction
     // from the most clearly oriented one: a flat tetrahedron (the one to
     // remove, often) has no reliable orientation of its own.
-    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> neighbours;
+    // Each ring vertex's two neighbours on the ring (a linear search: n <= kMaxRing).
+    struct Link {
+      std::uint32_t v;
+      std::array<std::uint32_t, 2> to;
+      int count;
+    };
+    std::array<Link, 2 * kMaxRing> links;
+    std::size_t linked = 0;
+    auto link_of = [&](std::uint32_t v) -> Link& {
+      for (std::size_t i = 0; i < linked; ++i)
+        if (links[i].v == v) return links[i];
+      links[linked] = Link{v, {0, 0}, 0};
+      return links[linked++];
+    };
+    auto join = [&](std::uint32_t v, std::uint32_t w) {
+      Link& l = link_of(v);
+      if (l.count == 2) return false;  // a third neighbour: not a ring
+      l.to[l.count++] = w;
+      return true;
+    };
     double before = 180, clearest = 0;
     std::array<std::uint32_t, 2> reference{};
     for (std::size_t i = 0; i < n; ++i) {
@@ -527,22 +580,21 @@ class Improver {
       if (i != flat && refs_[t] != ref) return false;
       before = std::min(before, quality(t));
       const std::array<std::uint32_t, 2> other = opposite(t, a, b);
-      neighbours[other[0]].push_back(other[1]);
-      neighbours[other[1]].push_back(other[0]);
+      if (!join(other[0], other[1]) || !join(other[1], other[0])) return false;
       const double o = orient(a, b, other[0], other[1]);
       if (std::abs(o) > clearest) clearest = std::abs(o), reference = o > 0 ? other : std::array{other[1], other[0]};
     }
-    if (clearest == 0 || neighbours.size() != n) return false;
-    for (const auto& [v, list] : neighbours)
-      if (list.size() != 2) return false;
+    if (clearest == 0 || linked != n) return false;
+    for (std::size_t i = 0; i < linked; ++i)
+      if (links[i].count != 2) return false;
     std::vector<std::uint32_t> ring{reference[0], reference[1]};
     while (ring.size() < n) {
-      const std::vector<std::uint32_t>& list = neighbours[ring.back()];
-      ring.push_back(list[0] == ring[ring.size() - 2] ? list[1] : list[0]);
+      const Link& l = link_of(ring.back());
+      ring.push_back(l.to[0] == ring[ring.size() - 2] ? l.to[1] : l.to[0]);
     }
     {
-      const std::vector<std::uint32_t>& last = neighbours[ring.back()];
-      if (std::find(last.begin(), last.end(), ring.front()) == last.end()) return false;
+      const Link& last = link_of(ring.back());
+      if (last.to[0] != ring.front() && last.to[1] != ring.front()) return false;
     }
     // The flat tetrahedron's pair of the ring last and first: the polygon's
     // edge between them becomes the surface's new diagonal.
@@ -598,18 +650,18 @@ class Improver {
   // facing the same way.
   void move_surface_diagonal(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
     for (const std::uint32_t apex : {a, b}) {
-      const auto old = surface_faces_.find(FaceKey(a, b, apex == a ? c : d));
-      const std::size_t index = old->second;
+      const FaceKey old(a, b, apex == a ? c : d);
+      const std::size_t index = *surface_faces_.find(old);
       surface_faces_.erase(old);
       const Triangle& was = mesh_.triangles[index];
       const Point facing = area_normal(points_[was[0]], points_[was[1]], points_[was[2]]);
       Triangle now{c, d, apex};
       if (dot(area_normal(points_[c], points_[d], points_[apex]), facing) < 0) std::swap(now[0], now[1]);
       mesh_.triangles[index] = now;
-      surface_faces_.emplace(FaceKey(c, d, apex), index);
+      surface_faces_.insert(FaceKey(c, d, apex), index);
     }
     surface_edges_.erase(edge_key(a, b));
-    surface_edges_.insert(edge_key(c, d));
+    surface_edges_.insert(edge_key(c, d), 1);
     ++surface_diagonals_;
   }
 
@@ -622,7 +674,7 @@ class Improver {
 
   // 2-3 flip of face abc between tetrahedron t (apex d) and its neighbour.
   bool flip_face(std::uint32_t t, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
-    if (surface_faces_.count(FaceKey(a, b, c))) return false;
+    if (surface_faces_.contains(FaceKey(a, b, c))) return false;
     std::uint32_t other = 0;
     bool found = false;
     for (std::uint32_t u : incident_[a]) {
@@ -699,7 +751,7 @@ class Improver {
     const Tetrahedron k = tets_[t];
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
-        if (!surface_edges_.count(edge_key(k[i], k[j])) && split_edge(k[i], k[j])) return true;
+        if (!surface_edges_.contains(edge_key(k[i], k[j])) && split_edge(k[i], k[j])) return true;
     return false;
   }
 
@@ -787,9 +839,9 @@ class Improver {
   std::vector<Point> axis_;
   std::vector<int> surface_;           // curved vertices: the 1-based surface they stay on,
   std::vector<std::uint32_t> part_;    // and its part
-  std::unordered_set<std::uint64_t> surface_edges_;  // edges of surface triangles and feature curves
-  std::unordered_set<std::uint64_t> curve_edges_;    // edges of feature curves
-  std::unordered_map<FaceKey, std::size_t, FaceHash> surface_faces_;  // -> index in mesh_.triangles
+  EdgeSet surface_edges_{kNoEdge};  // edges of surface triangles and feature curves
+  EdgeSet curve_edges_{kNoEdge};    // edges of feature curves
+  detail::FlatMap<FaceKey, std::size_t, FaceHash> surface_faces_{kNoFace};  // -> index in mesh_.triangles
   std::size_t surface_diagonals_ = 0;  // flat tetrahedra taken off a surface
 };
 
