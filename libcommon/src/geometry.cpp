@@ -1,5 +1,6 @@
 #include "geotet/geometry.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace geotet {
@@ -35,6 +36,23 @@ ClosestPoint closest_point_on_triangle(const Point& p, const Point& a, const Poi
   const double denom = 1.0 / (va + vb + vc);
   if (!(denom == denom) || denom == 0) return result(a, ClosestFeature::vertex0);  // degenerate triangle
   return result(a + (vb * denom) * ab + (vc * denom) * ac, ClosestFeature::face);
+}
+
+std::optional<Point> segment_plane_point(const Point& s, const Point& t, const Point& a, const Point& b, const Point& c,
+                                         double min_sine) {
+  const Point normal = area_normal(a, b, c);
+  const Point along = t - s;
+  const double from_s = dot(normal, s - a), from_t = dot(normal, t - a);
+  const double den = from_s - from_t;  // = -dot(normal, along)
+  if (!(std::abs(den) > min_sine * norm(normal) * norm(along))) return std::nullopt;
+  const Point p = std::abs(from_s) <= std::abs(from_t) ? s + std::clamp(from_s / den, 0.0, 1.0) * along
+                                                       : t - std::clamp(-from_t / den, 0.0, 1.0) * along;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = std::min({a[k], b[k], c[k]}), hi = std::max({a[k], b[k], c[k]});
+    const double slack = 1e-9 * (std::abs(lo) + std::abs(hi));
+    if (!(p[k] >= lo - slack && p[k] <= hi + slack)) return std::nullopt;
+  }
+  return p;
 }
 
 }  // namespace geotet

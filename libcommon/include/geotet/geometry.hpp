@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "geotet/model.hpp"
@@ -36,5 +37,15 @@ struct ClosestPoint {
 
 // Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
 ClosestPoint closest_point_on_triangle(const Point& p, const Point& a, const Point& b, const Point& c);
+
+// Where segment st crosses the plane of triangle abc (for a segment known to
+// meet the triangle), measured from the end nearer to the plane: the far end
+// may be 1e20 away (the dual of a flat cell in the mesher), and from there
+// the rounding error exceeds the model. Nothing when st is nearly parallel
+// to the plane (the sine of their angle under min_sine) or the point falls
+// off the triangle's bounding box (with a relative slack of 1e-9): ask an
+// exact construction then.
+std::optional<Point> segment_plane_point(const Point& s, const Point& t, const Point& a, const Point& b, const Point& c,
+                                         double min_sine = 1e-6);
 
 }  // namespace geotet

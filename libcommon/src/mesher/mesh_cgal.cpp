@@ -22,10 +22,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
+#include <future>
 #include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <type_traits>
 #include <unordered_map>
@@ -103,8 +106,11 @@ class Domain : public CgalDomain {
     return {*this, CgalDomain::do_intersect_surface_object()};
   }
 
-  // After detect_features (which renumbers the patches the rays find).
-  void build_locator(std::size_t max_voxels) {
+  // After detect_features (which renumbers the patches the rays find). Reads
+  // the domain only: it may run while CGAL protects the curves, whose queries
+  // go to CGAL's trees until install_locator (CGAL builds its trees lazily,
+  // under a lock).
+  std::unique_ptr<const VoxelLocator> build_locator(std::size_t max_voxels) const {
     std::vector<std::array<geotet::Point, 3>> triangles;
     for (const Polyhedron& poly : polyhedra())
       for (auto f : faces(poly)) {
@@ -122,11 +128,10 @@ class Domain : public CgalDomain {
       const Subdomain s = CgalDomain::is_in_domain_object()(K::Point_3(p[0], p[1], p[2]));
       return s ? static_cast<int>(*s) : 0;
     };
-    locator_ = std::make_unique<VoxelLocator>(triangles, geotet::Point{box.xmin(), box.ymin(), box.zmin()},
-                                              geotet::Point{box.xmax(), box.ymax(), box.zmax()}, max_voxels,
-                                              classify);
+    return std::make_unique<VoxelLocator>(triangles, geotet::Point{box.xmin(), box.ymin(), box.zmin()},
+                                          geotet::Point{box.xmax(), box.ymax(), box.zmax()}, max_voxels, classify);
   }
-  const VoxelLocator* locator() const { return locator_.get(); }
+  void install_locator(std::unique_ptr<const VoxelLocator> locator) { locator_ = std::move(locator); }
 
  private:
   bool segment_is_clear(const Segment_3& s) const {
@@ -137,24 +142,23 @@ class Domain : public CgalDomain {
   }
   // The point where a segment meets a surface: the same triangle as CGAL's
   // (the tree's traversal stops at the first triangle the exact predicate
-  // says the segment meets, in both), the point on it in doubles. CGAL's
-  // robust construction computes it in intervals and falls back to exact
-  // rationals (GMP) where a coordinate of the result is near zero, which is
-  // every point on a model side at x, y or z = 0: measured on the faulted
-  // testdata model with two threads, GMP took a tenth of the run. Nearly
-  // parallel segments, where the point is ill-conditioned, keep CGAL's.
+  // says the segment meets, in both), the point on it in doubles
+  // (segment_plane_point). CGAL's robust construction computes it in
+  // intervals and falls back to exact rationals (GMP) where a coordinate of
+  // the result is near zero, which is every point on a model side at x, y or
+  // z = 0: measured on the faulted testdata model with two threads, GMP took
+  // a tenth of the run. Where the doubles cannot be trusted, CGAL's.
   Intersection segment_intersection(const Segment_3& s, const CgalDomain::Construct_intersection& cgal) const {
     const auto id = aabb_tree().any_intersected_primitive(s);
     if (!id) return Intersection();
     const K::Triangle_3 t = Primitive_type<Polyhedron>::datum(*id);
-    const K::Vector_3 normal = CGAL::cross_product(t[1] - t[0], t[2] - t[0]);
-    const K::Vector_3 along = s.target() - s.source();
-    const double den = normal * along;
-    if (!(std::abs(den) > kMinSine * std::sqrt(normal.squared_length() * along.squared_length()))) return cgal(s);
-    const double at = std::clamp((normal * (t[0] - s.source())) / den, 0.0, 1.0);
-    return Intersection(s.source() + at * along, index_from_surface_patch_index(make_surface_index(*id)), 2);
+    const auto ours = [](const K::Point_3& p) { return geotet::Point{p.x(), p.y(), p.z()}; };
+    const std::optional<geotet::Point> p =
+        segment_plane_point(ours(s.source()), ours(s.target()), ours(t[0]), ours(t[1]), ours(t[2]));
+    if (!p) return cgal(s);
+    return Intersection(K::Point_3((*p)[0], (*p)[1], (*p)[2]),
+                        index_from_surface_patch_index(make_surface_index(*id)), 2);
   }
-  static constexpr double kMinSine = 1e-6;  // of the angle between segment and triangle
 
   std::unique_ptr<const VoxelLocator> locator_;
 };
@@ -441,43 +445,22 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
     const Point& p = mesh.vertices[v];
     return K::Point_3(p[0], p[1], p[2]);
   };
-  // Tetrahedra, checked on the coordinates as written.
-  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
-    Tetrahedron t{id(c->vertex(0)), id(c->vertex(1)), id(c->vertex(2)), id(c->vertex(3))};
-    if (CGAL::orientation(cgal_point(t[0]), cgal_point(t[1]), cgal_point(t[2]), cgal_point(t[3])) == CGAL::NEGATIVE) {
-      std::swap(t[0], t[1]);
-      ++result.flipped_tetrahedra;
-    }
-    mesh.tetrahedra.push_back(t);
-    mesh.tetrahedron_refs.push_back(static_cast<int>(c3t3.subdomain_index(c)));
-  }
-  // Triangles on the input surfaces, ref = 1-based surface index.
-  std::size_t unmatched = 0;
-  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
-    // Seen from a cell of the complex: the other one may be CGAL's infinite
-    // cell, whose opposite vertex has no meaningful point.
-    auto facet = *f;
-    if (!c3t3.is_in_complex(facet.first)) facet = c3t3.triangulation().mirror_facet(facet);
-    const auto cell = facet.first;
-    const int i = facet.second;
-    const std::uint32_t a = id(cell->vertex((i + 1) & 3)), b = id(cell->vertex((i + 2) & 3)),
-                        c = id(cell->vertex((i + 3) & 3));
-    const int cgal_patch = static_cast<int>(c3t3.surface_patch_index(*f));
+  // The triangle of facet i of `cell`, facing the front of its input part,
+  // and its ref (1-based surface index; 0: a patch of no input surface).
+  auto surface_triangle = [&](typename C3t3::Cell_handle cell, int i) -> std::pair<Triangle, int> {
+    Triangle tri{id(cell->vertex((i + 1) & 3)), id(cell->vertex((i + 2) & 3)), id(cell->vertex((i + 3) & 3))};
+    const int cgal_patch = static_cast<int>(cell->surface_patch_index(i));
     const std::size_t patch = cgal_patch >= 0 && static_cast<std::size_t>(cgal_patch) < patch_of_cgal.size()
                                   ? patch_of_cgal[cgal_patch]
                                   : SurfaceIndex::npos;
-    if (patch == SurfaceIndex::npos) {
-      ++unmatched;
-      continue;
-    }
+    if (patch == SurfaceIndex::npos) return {tri, 0};
     const PatchSource& source = run.patches[patch];
     const SidePair& sides = run.complex.surfaces[source.surface].parts[source.part].sides;
-    Triangle tri{a, b, c};
-    const Point& pa = mesh.vertices[a];
-    const Point normal = area_normal(pa, mesh.vertices[b], mesh.vertices[c]);
+    const Point& pa = mesh.vertices[tri[0]];
+    const Point normal = area_normal(pa, mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
     bool flip = false;
     if (sides.front != sides.back) {
-      // Which side of (a, b, c) the cell is on, and which stratum it is.
+      // Which side of the triangle the cell is on, and which stratum it is.
       const auto mirror = cell->neighbor(i);
       const int here = c3t3.is_in_complex(cell) ? static_cast<int>(c3t3.subdomain_index(cell)) : 0;
       const int there = c3t3.is_in_complex(mirror) ? static_cast<int>(c3t3.subdomain_index(mirror)) : 0;
@@ -490,7 +473,7 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
         flip = cell_in_front;
     } else {
       // One stratum on both sides (a fault tip): face like the nearest input triangle.
-      const Point centre = (1.0 / 3) * (pa + mesh.vertices[b] + mesh.vertices[c]);
+      const Point centre = (1.0 / 3) * (pa + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]);
       const SurfaceIndex::Hit near = run.index.closest(centre);
       const TriangleRef& r = run.index.triangles()[near.triangle];
       const Triangle& input = triangle_at(run.complex, r);
@@ -499,8 +482,49 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
       flip = dot(normal, input_normal) < 0;
     }
     if (flip) std::swap(tri[1], tri[2]);
-    mesh.triangles.push_back(tri);
-    mesh.triangle_refs.push_back(static_cast<int>(source.surface) + 1);
+    return {tri, static_cast<int>(source.surface) + 1};
+  };
+  std::size_t unmatched = 0, written = 0;
+  auto add = [&](const std::pair<Triangle, int>& facet) {
+    ++written;
+    if (facet.second == 0) {
+      ++unmatched;
+    } else {
+      mesh.triangles.push_back(facet.first);
+      mesh.triangle_refs.push_back(facet.second);
+    }
+  };
+  // One pass over the cells of the complex, in CGAL's order: the
+  // tetrahedron, checked on the coordinates as written, then the surface
+  // facets the cell writes: the facet's only cell in the complex, or of two
+  // the one made first. (CGAL's facets_in_complex visits every facet of the
+  // triangulation: 0.04 s at 250k tetrahedra.)
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
+    Tetrahedron t{id(c->vertex(0)), id(c->vertex(1)), id(c->vertex(2)), id(c->vertex(3))};
+    if (CGAL::orientation(cgal_point(t[0]), cgal_point(t[1]), cgal_point(t[2]), cgal_point(t[3])) == CGAL::NEGATIVE) {
+      std::swap(t[0], t[1]);
+      ++result.flipped_tetrahedra;
+    }
+    mesh.tetrahedra.push_back(t);
+    mesh.tetrahedron_refs.push_back(static_cast<int>(c3t3.subdomain_index(c)));
+    for (int i = 0; i < 4; ++i) {
+      if (!c->is_facet_on_surface(i)) continue;
+      const auto mirror = c->neighbor(i);
+      if (c3t3.is_in_complex(mirror) && mirror->time_stamp() < c->time_stamp()) continue;
+      add(surface_triangle(c, i));
+    }
+  }
+  // Facets of the complex with no cell in it (outside every stratum on both
+  // sides), if any: CGAL's whole list, sequentially (they may add vertices).
+  if (const std::size_t facets = c3t3.number_of_facets_in_complex(); written != facets) {
+    if (run.note)
+      run.note(std::to_string(facets - written) +
+               " surface triangles of CGAL's complex have no tetrahedron on either side; written as triangles");
+    for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
+      const auto [cell, i] = *f;
+      if (c3t3.is_in_complex(cell) || c3t3.is_in_complex(cell->neighbor(i))) continue;
+      add(surface_triangle(cell, i));
+    }
   }
   if (unmatched > 0 && run.note)
     run.note(std::to_string(unmatched) + " boundary triangles had a patch id of no input surface and were left out");
@@ -534,7 +558,8 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
 
 template <class Tag>
 void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes, const Grading& grading,
-               const std::vector<std::size_t>& patch_of_cgal, const Point& offset, MeshResult& result) {
+               const std::vector<std::size_t>& patch_of_cgal, const Point& offset,
+               const std::function<void()>& install_locator, MeshResult& result) {
   using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Tag>::type;
   using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr, Domain::Corner_index, Domain::Curve_index>;
   using Criteria = CGAL::Mesh_criteria_3<Tr>;
@@ -544,7 +569,9 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
                           typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes},
                                                             FacetDistance{&sizes}),
                           typename Criteria::Cell_criteria(options.radius_edge, CellSize{&sizes, &grading}));
-  C3t3 c3t3;
+  // On the heap, so that another thread can free it (below).
+  auto c3t3_owner = std::make_unique<C3t3>();
+  C3t3& c3t3 = *c3t3_owner;
   CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
 
   // 1. Protection of the feature curves, with a floor on the ball sizes (the
@@ -556,6 +583,7 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
         c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices, &error, &run.stop);
     protect(true);
   }
+  install_locator();
   check_guards(run, error, "protection");
   // As make_mesh_3 does: surface points when protection alone gives no 3D triangulation or no facet.
   bool need_more = c3t3.triangulation().dimension() != 3;
@@ -633,6 +661,10 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   start = Clock::now();
   report(run.progress, "output", 0.0);
   to_tet_mesh(c3t3, run, patch_of_cgal, offset, result);
+  // Freeing the triangulation takes a tenth of a second at 250k tetrahedra:
+  // with several threads, one does it while the sliver removal starts.
+  if (parallel && run.background)
+    run.background->run([c3t3 = std::shared_ptr<C3t3>(std::move(c3t3_owner))]() mutable { c3t3.reset(); });
 }
 
 }  // namespace
@@ -657,15 +689,32 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   Domain domain(polyhedra.begin(), polyhedra.end(), pairs.begin(), pairs.end(), &random);
   polyhedra.clear();
   domain.detect_features(run.options.feature_angle);  // also protects borders; renumbers patches
-  {
+  const int threads =
+      run.options.threads > 0 ? run.options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  // The voxel locator: with several threads, built on a thread of its own
+  // while CGAL protects the curves (which runs on one), installed before the
+  // first query that uses it.
+  using TimedLocator = std::pair<std::unique_ptr<const VoxelLocator>, double>;
+  const auto build_locator = [&domain, voxels = voxel_budget(run.complex)]() -> TimedLocator {
     const auto t0 = Clock::now();
-    const std::size_t voxels = voxel_budget(run.complex);
-    if (voxels > 0) domain.build_locator(voxels);
-    if (run.note && domain.locator())
-      run.note("voxel locator: " + std::to_string(domain.locator()->voxels()) + " voxels, " +
-               std::to_string(domain.locator()->clear_voxels()) + " clear of every surface, " +
-               std::to_string(domain.locator()->pieces()) + " pieces, " + format_number(seconds_since(t0)) + " s");
-  }
+    auto locator = voxels > 0 ? domain.build_locator(voxels) : nullptr;
+    return {std::move(locator), seconds_since(t0)};
+  };
+  std::future<TimedLocator> locator_being_built;
+  TimedLocator locator_built;
+  if (threads > 1)
+    locator_being_built = std::async(std::launch::async, build_locator);
+  else
+    locator_built = build_locator();
+  const auto install_locator = [&] {
+    if (locator_being_built.valid()) locator_built = locator_being_built.get();
+    const auto& [locator, seconds] = locator_built;
+    if (run.note && locator)
+      run.note("voxel locator: " + std::to_string(locator->voxels()) + " voxels, " +
+               std::to_string(locator->clear_voxels()) + " clear of every surface, " +
+               std::to_string(locator->pieces()) + " pieces, " + format_number(seconds) + " s");
+    domain.install_locator(std::move(locator_built.first));
+  };
 
   // CGAL patch id -> our patch (detect_features split patches at sharp edges).
   std::vector<std::size_t> patch_of_cgal;
@@ -739,15 +788,14 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
     parts[run.patches[p].part] = run.plan.patch_facet_size[p];
   }
 
-  int threads = run.options.threads > 0 ? run.options.threads : static_cast<int>(std::thread::hardware_concurrency());
 #ifdef CGAL_LINKED_WITH_TBB
   if (threads > 1) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    mesh_with<CGAL::Parallel_tag>(run, domain, sizes, grading, patch_of_cgal, offset, result);
+    mesh_with<CGAL::Parallel_tag>(run, domain, sizes, grading, patch_of_cgal, offset, install_locator, result);
     return;
   }
 #endif
-  mesh_with<CGAL::Sequential_tag>(run, domain, sizes, grading, patch_of_cgal, offset, result);
+  mesh_with<CGAL::Sequential_tag>(run, domain, sizes, grading, patch_of_cgal, offset, install_locator, result);
 }
 
 }  // namespace geotet::detail

@@ -6,10 +6,29 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "geotet/mesher.hpp"
 
 namespace geotet::detail {
+
+// Work the run need not wait for (freeing CGAL's triangulation while the
+// sliver removal runs): each task on a thread of its own, all joined when
+// this goes out of scope.
+class Background {
+ public:
+  Background() = default;
+  Background(const Background&) = delete;
+  Background& operator=(const Background&) = delete;
+  ~Background() {
+    for (std::thread& t : threads_) t.join();
+  }
+  void run(std::function<void()> task) { threads_.emplace_back(std::move(task)); }
+
+ private:
+  std::vector<std::thread> threads_;
+};
 
 struct CgalRun {
   const SurfaceComplex& complex;
@@ -21,6 +40,7 @@ struct CgalRun {
   std::function<double()> remaining_seconds;  // of the time budget; infinity when there is none
   ProgressCallback progress;
   MessageCallback note;
+  Background* background = nullptr;  // for work after the mesh is out; none: done in place
 };
 
 // Thrown when the stop flag or --max-vertices stopped CGAL; the mesh is junk.

@@ -313,6 +313,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
                                         static_cast<std::size_t>(std::max(1, threads)));
+  detail::Background background;  // joined on the way out
 
   std::atomic<bool> stop{false};
   Watchdog watchdog(stop, options);
@@ -369,7 +370,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // or the options with one thread when the parallel mesh is redone).
   const auto mesh_and_improve = [&](const MeshOptions& run_options) {
     const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
-                              [&watchdog] { return watchdog.remaining(); }, tracked, note};
+                              [&watchdog] { return watchdog.remaining(); }, tracked, note, &background};
     try {
       const auto cgal_start = std::chrono::steady_clock::now();
       detail::run_cgal_mesher(run, result);
