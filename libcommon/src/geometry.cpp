@@ -47,11 +47,17 @@ std::optional<Point> segment_plane_point(const Point& s, const Point& t, const P
   if (!(std::abs(den) > min_sine * norm(normal) * norm(along))) return std::nullopt;
   const Point p = std::abs(from_s) <= std::abs(from_t) ? s + std::clamp(from_s / den, 0.0, 1.0) * along
                                                        : t - std::clamp(-from_t / den, 0.0, 1.0) * along;
+  // The slack scales with the triangle's size and place, the same on every
+  // axis: a triangle in the plane x = 0 has no extent in x to scale with.
+  Point lo, hi;
+  double scale = 0;
   for (int k = 0; k < 3; ++k) {
-    const double lo = std::min({a[k], b[k], c[k]}), hi = std::max({a[k], b[k], c[k]});
-    const double slack = 1e-9 * (std::abs(lo) + std::abs(hi));
-    if (!(p[k] >= lo - slack && p[k] <= hi + slack)) return std::nullopt;
+    lo[k] = std::min({a[k], b[k], c[k]}), hi[k] = std::max({a[k], b[k], c[k]});
+    scale = std::max({scale, hi[k] - lo[k], std::abs(lo[k]), std::abs(hi[k])});
   }
+  const double slack = 1e-9 * scale;
+  for (int k = 0; k < 3; ++k)
+    if (!(p[k] >= lo[k] - slack && p[k] <= hi[k] + slack)) return std::nullopt;
   return p;
 }
 

@@ -35,6 +35,21 @@ TEST(SegmentPlanePoint, CrossingOfAnObliqueSegment) {
   EXPECT_NEAR((*p)[2], 1.0, 1e-15);
 }
 
+// The faulted testdata model's sides lie in the planes x, y, z = 0, where
+// CGAL's own construction takes exact arithmetic: rounding must not push
+// the point out of a box with no extent across the plane.
+TEST(SegmentPlanePoint, OnATriangleInACoordinatePlane) {
+  const Point a{0, 0, 0}, b{0, 40, 0}, c{0, 0, 30};
+  // In doubles the crossing comes out at x = 2.8e-17 here.
+  const Point s{-1.807, 23.873, 3.253}, t{0.239, 25.237, 11.386};
+  const std::optional<Point> p = segment_plane_point(s, t, a, b, c);
+  ASSERT_TRUE(p);
+  const double f = 1.807 / 2.046;  // where along st x is 0
+  EXPECT_NEAR((*p)[0], 0.0, 1e-14);
+  EXPECT_NEAR((*p)[1], s[1] + f * (t[1] - s[1]), 1e-12);
+  EXPECT_NEAR((*p)[2], s[2] + f * (t[2] - s[2]), 1e-12);
+}
+
 TEST(SegmentPlanePoint, NothingForParallelSegmentsOrPointsOffTheTriangle) {
   const Point a{0, 0, 1}, b{4, 0, 1}, c{0, 4, 1};
   EXPECT_FALSE(segment_plane_point(Point{0, 0, 1}, Point{3, 0, 1}, a, b, c));   // in the plane

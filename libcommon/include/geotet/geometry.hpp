@@ -43,8 +43,8 @@ ClosestPoint closest_point_on_triangle(const Point& p, const Point& a, const Poi
 // may be 1e20 away (the dual of a flat cell in the mesher), and from there
 // the rounding error exceeds the model. Nothing when st is nearly parallel
 // to the plane (the sine of their angle under min_sine) or the point falls
-// off the triangle's bounding box (with a relative slack of 1e-9): ask an
-// exact construction then.
+// off the triangle's bounding box (with a slack of 1e-9 of its size and
+// coordinates): ask an exact construction then.
 std::optional<Point> segment_plane_point(const Point& s, const Point& t, const Point& a, const Point& b, const Point& c,
                                          double min_sine = 1e-6);
 
