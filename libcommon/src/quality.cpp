@@ -654,24 +654,35 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
     }
     report.surface_vertices = surface_vertices.size();
     report.mean_distance = report.surface_vertices ? sum / static_cast<double>(report.surface_vertices) : 0.0;
-    // Per stratum: the surface vertices its tetrahedra use, each once.
-    std::vector<std::uint64_t> uses;
-    for (std::size_t t = 0; t < n; ++t)
-      for (std::uint32_t v : mesh.tetrahedra[t])
-        if (!std::isnan(dist[v])) uses.push_back((static_cast<std::uint64_t>(tet_stratum[t]) << 32) | v);
-    std::sort(uses.begin(), uses.end());
-    uses.erase(std::unique(uses.begin(), uses.end()), uses.end());
-    std::vector<double> sums(report.strata.size(), 0.0);
-    for (std::uint64_t u : uses) {
-      StratumFidelity& s = report.strata[u >> 32];
-      const double d = dist[u & 0xffffffffu];
-      ++s.surface_vertices;
-      s.max_distance = std::max(s.max_distance, d);
-      sums[u >> 32] += d;
+    // Per stratum: the surface vertices its tetrahedra use, each once, summed
+    // in vertex order. The tetrahedra of one stratum at a time (a counting
+    // sort by stratum), each vertex marked with the last stratum that took it.
+    const std::size_t strata = report.strata.size();
+    std::vector<std::size_t> first(strata + 1, 0);
+    for (std::size_t t = 0; t < n; ++t) ++first[tet_stratum[t] + 1];
+    for (std::size_t s = 0; s < strata; ++s) first[s + 1] += first[s];
+    std::vector<std::uint32_t> by_stratum(n);
+    {
+      std::vector<std::size_t> next(first.begin(), first.end() - 1);
+      for (std::size_t t = 0; t < n; ++t) by_stratum[next[tet_stratum[t]]++] = static_cast<std::uint32_t>(t);
     }
-    for (std::size_t i = 0; i < report.strata.size(); ++i)
-      if (report.strata[i].surface_vertices)
-        report.strata[i].mean_distance = sums[i] / static_cast<double>(report.strata[i].surface_vertices);
+    constexpr auto kNone = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> taken_by(mesh.vertices.size(), kNone), vertices;
+    for (std::uint32_t s = 0; s < strata; ++s) {
+      vertices.clear();
+      for (std::size_t i = first[s]; i < first[s + 1]; ++i)
+        for (std::uint32_t v : mesh.tetrahedra[by_stratum[i]])
+          if (!std::isnan(dist[v]) && taken_by[v] != s) taken_by[v] = s, vertices.push_back(v);
+      std::sort(vertices.begin(), vertices.end());
+      StratumFidelity& stratum = report.strata[s];
+      double sum = 0;
+      for (std::uint32_t v : vertices) {
+        stratum.max_distance = std::max(stratum.max_distance, dist[v]);
+        sum += dist[v];
+      }
+      stratum.surface_vertices = vertices.size();
+      if (!vertices.empty()) stratum.mean_distance = sum / static_cast<double>(vertices.size());
+    }
   }
 
   for (StratumFidelity& s : report.strata) {
