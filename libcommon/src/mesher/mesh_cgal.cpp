@@ -521,7 +521,9 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
       run.note(std::to_string(facets - written) +
                " surface triangles of CGAL's complex have no tetrahedron on either side; written as triangles");
     for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
-      const auto [cell, i] = *f;
+      // Seen from a finite cell: the infinite one's opposite vertex has no meaningful point.
+      const auto facet = c3t3.triangulation().is_infinite(f->first) ? c3t3.triangulation().mirror_facet(*f) : *f;
+      const auto [cell, i] = facet;
       if (c3t3.is_in_complex(cell) || c3t3.is_in_complex(cell->neighbor(i))) continue;
       add(surface_triangle(cell, i));
     }
