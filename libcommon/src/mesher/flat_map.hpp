@@ -1,7 +1,8 @@
 // Internal to the mesher: a hash map in one array (open addressing, linear
 // probing), for the sliver removal's sets of surface edges and faces. The
 // standard containers allocate a node per element: building them took 0.05 s
-// of a 0.3 s sliver removal at 250k tetrahedra, this takes a tenth of that.
+// of a 0.3 s sliver removal at 250k tetrahedra (with this and the set-up's
+// other one-array lists, the whole removal went from 0.21 to 0.13 s).
 // Not iterable: nothing may depend on the order of its elements.
 #pragma once
 
