@@ -23,6 +23,7 @@
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
 #include "geotet/text_reader.hpp"
+#include "geotet/topology.hpp"
 
 namespace geotet {
 
@@ -655,23 +656,16 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
     report.surface_vertices = surface_vertices.size();
     report.mean_distance = report.surface_vertices ? sum / static_cast<double>(report.surface_vertices) : 0.0;
     // Per stratum: the surface vertices its tetrahedra use, each once, summed
-    // in vertex order. The tetrahedra of one stratum at a time (a counting
-    // sort by stratum), each vertex marked with the last stratum that took it.
+    // in vertex order. The tetrahedra of one stratum at a time, each vertex
+    // marked with the last stratum that took it.
     const std::size_t strata = report.strata.size();
-    std::vector<std::size_t> first(strata + 1, 0);
-    for (std::size_t t = 0; t < n; ++t) ++first[tet_stratum[t] + 1];
-    for (std::size_t s = 0; s < strata; ++s) first[s + 1] += first[s];
-    std::vector<std::uint32_t> by_stratum(n);
-    {
-      std::vector<std::size_t> next(first.begin(), first.end() - 1);
-      for (std::size_t t = 0; t < n; ++t) by_stratum[next[tet_stratum[t]]++] = static_cast<std::uint32_t>(t);
-    }
+    const Groups by_stratum(strata, n, [&](std::size_t t, const auto& add) { add(tet_stratum[t]); });
     constexpr auto kNone = std::numeric_limits<std::uint32_t>::max();
     std::vector<std::uint32_t> taken_by(mesh.vertices.size(), kNone), vertices;
     for (std::uint32_t s = 0; s < strata; ++s) {
       vertices.clear();
-      for (std::size_t i = first[s]; i < first[s + 1]; ++i)
-        for (std::uint32_t v : mesh.tetrahedra[by_stratum[i]])
+      for (std::size_t t : by_stratum[s])
+        for (std::uint32_t v : mesh.tetrahedra[t])
           if (!std::isnan(dist[v]) && taken_by[v] != s) taken_by[v] = s, vertices.push_back(v);
       std::sort(vertices.begin(), vertices.end());
       StratumFidelity& stratum = report.strata[s];

@@ -44,7 +44,7 @@ expect_in err "bad.seeds:1: expected 'name x y z'"
 
 # RING models: pairs from seeds (one per region) equal the Model3d REGION pairs.
 if [ -e "$SHARED/ringmesh_modelA1/modelA1.ml" ]; then
-  for model in ringmesh_modelA1/modelA1 ringmesh_modelA2/modelA2; do
+  for model in $RING_MODELS; do
     run 0 geo-label "$SHARED/$model.ml" -o regions.gtc
     expect_in err "checked and completed"
   done

@@ -34,6 +34,13 @@ expect_not_in() {
   if grep -qF -- "$2" "$1"; then echo "--- $1:"; head -c 3000 "$1"; fail "'$2' unexpectedly found in $1"; fi
 }
 require_shared() { [ -e "$SHARED/$1" ] || skip "$SHARED/$1 is absent"; }
+# The RING models A1 and A2 (GOCAD Model3d with REGIONs) under $SHARED, as
+# paths without .ml; require_ring skips the test when either is absent.
+RING_MODELS="ringmesh_modelA1/modelA1 ringmesh_modelA2/modelA2"
+require_ring() {
+  local model
+  for model in $RING_MODELS; do require_shared "$model.ml"; done
+}
 
 # A Python that has meshio (Debian's python3-meshio belongs to /usr/bin/python3;
 # the python3 on PATH may be another one), or "" when there is none.

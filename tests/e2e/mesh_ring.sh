@@ -7,10 +7,9 @@
 # stopped CGAL on a vertex inserted twice, with one thread only.
 source "$(dirname "$0")/lib.sh"
 command -v geo-mesh >/dev/null || skip "geo-mesh is not built"
-require_shared ringmesh_modelA1/modelA1.ml
-require_shared ringmesh_modelA2/modelA2.ml
+require_ring
 
-for model in ringmesh_modelA1/modelA1 ringmesh_modelA2/modelA2; do
+for model in $RING_MODELS; do
   name=$(basename "$model")
   for threads in 1 0; do
     run 0 geo-mesh --threads "$threads" "$SHARED/$model.ml" -o "$name.$threads.mesh"

@@ -5,8 +5,7 @@
 # (geo-quality --against), one zone group per stratum in the .f3grid.
 source "$(dirname "$0")/lib.sh"
 command -v geo-mesh >/dev/null || skip "geo-mesh is not built"
-require_shared ringmesh_modelA1/modelA1.ml
-require_shared ringmesh_modelA2/modelA2.ml
+require_ring
 
 # RING A1 and A2 (GOCAD Model3d with REGIONs). Labels from the REGIONs
 # (geo-label without seeds, then geo-mesh), and from seeds through the
@@ -17,7 +16,7 @@ require_shared ringmesh_modelA2/modelA2.ml
 # of its 16 km box; A2, whose thin strata make refinement slow: 800 m) and no
 # perturber, which keeps each geo-mesh run to about a minute on a loaded
 # 2-core machine; mesh quality is not what this test is about.
-for model in ringmesh_modelA1/modelA1 ringmesh_modelA2/modelA2; do
+for model in $RING_MODELS; do
   name=$(basename "$model")
   case $name in
     modelA1) ring_sizes="--cell-size 400 --no-perturb" ;;

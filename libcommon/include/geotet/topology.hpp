@@ -55,6 +55,33 @@ class EdgeMap {
   std::vector<EdgeUse> uses_;
 };
 
+// Items grouped by key in one array (a counting sort), in item order within a
+// group: group g is items[start[g]] to items[start[g + 1] - 1]. keys_of(i,
+// add) calls add(k) for each key k < groups of item i (the vertices of a
+// triangle, the stratum of a tetrahedron).
+struct Groups {
+  struct View {
+    const std::size_t* first;
+    const std::size_t* last;
+    const std::size_t* begin() const { return first; }
+    const std::size_t* end() const { return last; }
+    std::size_t size() const { return static_cast<std::size_t>(last - first); }
+    bool empty() const { return first == last; }
+    std::size_t operator[](std::size_t i) const { return first[i]; }
+    std::size_t front() const { return *first; }
+  };
+  template <class KeysOf>
+  Groups(std::size_t groups, std::size_t items_count, const KeysOf& keys_of) : start(groups + 1, 0) {
+    for (std::size_t i = 0; i < items_count; ++i) keys_of(i, [&](std::size_t k) { ++start[k + 1]; });
+    for (std::size_t g = 0; g < groups; ++g) start[g + 1] += start[g];
+    items.resize(start.back());
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < items_count; ++i) keys_of(i, [&](std::size_t k) { items[next[k]++] = i; });
+  }
+  View operator[](std::size_t g) const { return {items.data() + start[g], items.data() + start[g + 1]}; }
+  std::vector<std::size_t> start, items;
+};
+
 // Union-find over 0..n-1; each set is represented by its smallest member.
 class DisjointSets {
  public:

@@ -16,6 +16,7 @@
 
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
+#include "geotet/topology.hpp"
 #include "flat_map.hpp"
 
 namespace geotet {
@@ -85,32 +86,13 @@ bool parallel(const Point& a, const Point& b) {
   return na > 0 && nb > 0 && norm(cross(a, b)) <= kFlatTolerance * na * nb;
 }
 
-// The elements (edges, triangles) at each vertex, in one array: those of
-// vertex v are items[start[v]] to items[start[v + 1] - 1], in element order.
-struct VertexLists {
-  struct View {
-    const std::size_t* first;
-    const std::size_t* last;
-    const std::size_t* begin() const { return first; }
-    const std::size_t* end() const { return last; }
-    std::size_t size() const { return static_cast<std::size_t>(last - first); }
-    bool empty() const { return first == last; }
-    std::size_t operator[](std::size_t i) const { return first[i]; }
-    std::size_t front() const { return *first; }
-  };
-  template <class Element>
-  VertexLists(std::size_t vertices, const std::vector<Element>& elements) : start(vertices + 1, 0) {
-    for (const Element& e : elements)
-      for (std::uint32_t v : e) ++start[v + 1];
-    for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
-    items.resize(start.back());
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < elements.size(); ++i)
-      for (std::uint32_t v : elements[i]) items[next[v]++] = i;
-  }
-  View operator[](std::size_t v) const { return {items.data() + start[v], items.data() + start[v + 1]}; }
-  std::vector<std::size_t> start, items;
-};
+// The elements (edges, triangles) at each vertex, in element order.
+template <class Element>
+Groups by_vertex(std::size_t vertices, const std::vector<Element>& elements) {
+  return Groups(vertices, elements.size(), [&](std::size_t i, const auto& add) {
+    for (std::uint32_t v : elements[i]) add(v);
+  });
+}
 
 class Improver {
  public:
@@ -285,8 +267,8 @@ class Improver {
       surface_edges_.insert(edge_key(edge[0], edge[1]), 1);
       curve_edges_.insert(edge_key(edge[0], edge[1]), 1);
     }
-    const VertexLists curve_edges(n, mesh_.edges);
-    const VertexLists triangles_at(n, mesh_.triangles);
+    const Groups curve_edges = by_vertex(n, mesh_.edges);
+    const Groups triangles_at = by_vertex(n, mesh_.triangles);
     // Each vertex on its own, in parallel (on curved surfaces a closest-point query each).
     for_each_vertex(n, [&](std::uint32_t v) {
       if (freedom_[v] == Freedom::fixed) return;
