@@ -284,6 +284,64 @@ const GroupQuality* QualityReport::find_group(const std::string& subdomain) cons
   return nullptr;
 }
 
+namespace {
+
+// Every face of every tetrahedron and every triangle, sorted by its vertices:
+// the uses of one face are adjacent. Run after the vertex ids are checked.
+MeshStructure check_structure(const TetMesh& mesh) {
+  MeshStructure s;
+  struct FaceUse {
+    std::array<std::uint32_t, 3> v;  // sorted
+    std::uint32_t of;                // tetrahedron index, or kTriangle
+    int ref;                         // the tetrahedron's subdomain
+  };
+  constexpr std::uint32_t kTriangle = std::numeric_limits<std::uint32_t>::max();
+  std::vector<FaceUse> uses;
+  uses.reserve(4 * mesh.tetrahedra.size() + mesh.triangles.size());
+  auto sorted = [](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    std::array<std::uint32_t, 3> v{a, b, c};
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  std::vector<char> used(mesh.vertices.size(), 0);
+  for (std::size_t t = 0; t < mesh.tetrahedra.size(); ++t) {
+    const Tetrahedron& e = mesh.tetrahedra[t];
+    const int ref = t < mesh.tetrahedron_refs.size() ? mesh.tetrahedron_refs[t] : 0;
+    for (int i = 0; i < 4; ++i) {
+      used[e[i]] = 1;
+      uses.push_back({sorted(e[(i + 1) & 3], e[(i + 2) & 3], e[(i + 3) & 3]), static_cast<std::uint32_t>(t), ref});
+    }
+  }
+  for (std::size_t v = 0; v < used.size(); ++v)
+    if (!used[v] && s.isolated_vertices++ == 0) s.first_isolated = v;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Triangle& f = mesh.triangles[t];
+    uses.push_back({sorted(f[0], f[1], f[2]), kTriangle, static_cast<int>(t)});
+  }
+  std::sort(uses.begin(), uses.end(), [](const FaceUse& a, const FaceUse& b) {
+    return a.v != b.v ? a.v < b.v : a.of != b.of ? a.of < b.of : a.ref < b.ref;
+  });
+  s.covered_checked = !mesh.triangles.empty();
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    std::size_t tets = 0;
+    while (j < uses.size() && uses[j].v == uses[i].v) tets += uses[j++].of != kTriangle;
+    const std::size_t triangles = j - i - tets;  // after the tetrahedra: kTriangle sorts last
+    if (tets > 2) ++s.crowded_faces;
+    if (tets == 0) {
+      for (std::size_t k = i; k < j; ++k)
+        if (s.stray_triangles++ == 0 || static_cast<std::size_t>(uses[k].ref) < s.first_stray)
+          s.first_stray = static_cast<std::size_t>(uses[k].ref);
+    } else if (s.covered_checked && triangles == 0 && (tets == 1 || (tets == 2 && uses[i].ref != uses[i + 1].ref))) {
+      ++s.uncovered_faces;
+    }
+    i = j;
+  }
+  return s;
+}
+
+}  // namespace
+
 QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options, const std::string& label) {
   if (options.bins < 1 || options.bins > 1000) throw Error("--bins", "the number of histogram bins must be 1 to 1000");
   const std::size_t n = mesh.tetrahedra.size();
@@ -342,6 +400,13 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
     ++(sign == CGAL::NEGATIVE ? g.negative_volumes : g.zero_volumes);
     if (report.bad.size() < options.listed_bad) report.bad.push_back({t, ref_of(t), q[Metric::volume], sign == CGAL::NEGATIVE});
   }
+
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (std::uint32_t v : mesh.triangles[t])
+      if (v >= nv)
+        throw Error(label, "triangle " + std::to_string(t + 1) + " refers to vertex " + std::to_string(v + 1) +
+                               ", the mesh has " + std::to_string(nv));
+  report.structure = check_structure(mesh);
 
   report.whole.whole_mesh = true;
   for (std::size_t g = 0; g < ids.size(); ++g) {
@@ -724,6 +789,18 @@ void collect_failures(QualityReport& report) {
   };
   list_bad(true, report.whole.negative_volumes);
   list_bad(false, report.whole.zero_volumes);
+  const MeshStructure& s = report.structure;
+  if (s.isolated_vertices > 0)
+    report.failures.push_back(report.mesh + ": " + std::to_string(s.isolated_vertices) +
+                              " vertices are used by no tetrahedron; first: " + std::to_string(s.first_isolated + 1) +
+                              ", numbered from 1 as in the file");
+  if (s.stray_triangles > 0)
+    report.failures.push_back(report.mesh + ": " + std::to_string(s.stray_triangles) +
+                              " triangles are not a face of any tetrahedron (FLAC3D face groups must be zone faces); "
+                              "first: " + std::to_string(s.first_stray + 1) + ", numbered from 1 as in the file");
+  if (s.crowded_faces > 0)
+    report.failures.push_back(report.mesh + ": " + std::to_string(s.crowded_faces) +
+                              " faces are shared by three or more tetrahedra: the tetrahedra overlap");
   if (report.fidelity)
     for (const StratumFidelity& s : report.fidelity->strata)
       for (const std::string& f : s.failures)
@@ -793,6 +870,14 @@ void write_quality_text(std::ostream& out, const QualityReport& r) {
   out << "geo-quality report: " << r.mesh << "\n";
   out << r.vertices << " vertices, " << r.triangles << " triangles, " << r.whole.tetrahedra << " tetrahedra in "
       << r.subdomains.size() << " subdomain(s)\n";
+  const MeshStructure& st = r.structure;
+  out << "Structure: " << st.isolated_vertices << " isolated vertices, " << st.stray_triangles
+      << " triangles on no tetrahedron, " << st.crowded_faces << " faces of three or more tetrahedra, ";
+  if (st.covered_checked)
+    out << st.uncovered_faces << " boundary and interface faces with no triangle"
+        << (st.uncovered_faces > 0 ? " (their surfaces' face groups have holes there)" : "") << "\n";
+  else
+    out << "boundary and interface faces not checked (the mesh has no triangles)\n";
   out << "Percentiles are nearest-rank; b = V/Lmin^3 (regular 0.1179), b_normalized = 6*sqrt(2)*V/Lmin^3 (regular 1); "
          "angles in degrees.\n\n";
   write_group_text(out, r.whole);
@@ -995,6 +1080,17 @@ void write_quality_json(std::ostream& out, const QualityReport& r) {
   j.begin_array();
   for (const std::string& f : r.failures) j.value(f);
   j.end_array();
+  j.key("structure");
+  j.begin_object();
+  j.field("isolated_vertices", r.structure.isolated_vertices);
+  j.field("stray_triangles", r.structure.stray_triangles);
+  j.field("crowded_faces", r.structure.crowded_faces);
+  j.key("uncovered_faces");
+  if (r.structure.covered_checked)
+    j.value(r.structure.uncovered_faces);
+  else
+    j.null();
+  j.end_object();
   j.key("metric_definitions");
   j.begin_array();
   for (const MetricInfo& m : kMetrics) {

@@ -30,11 +30,19 @@ expect_in parallel.mesh "Tetrahedra"
 run 0 geo-mesh "$TESTDATA/faulted.gtc" -o defaults.mesh
 run 0 geo-quality defaults.mesh --against "$TESTDATA/faulted.gtc" --require 'min_dihedral>=10'
 expect_in out "Result: PASS"
+expect_in out " 0 boundary and interface faces with no triangle"
+# At the bench's size CGAL's parallel mesher leaves surface facets with no
+# cell of the model on either side (8-20 of them): none may reach the file as
+# a triangle on no tetrahedron, which mesh2flac3d refuses.
+run 0 geo-mesh --threads 2 --cell-size 2.2 "$TESTDATA/faulted.gtc" -o parallel-fine.mesh
+run 0 geo-quality parallel-fine.mesh
+expect_in out "Structure: 0 isolated vertices, 0 triangles on no tetrahedron, 0 faces of three or more tetrahedra, 0 boundary and interface faces with no triangle"
+run 0 mesh2flac3d parallel-fine.mesh -o parallel-fine.f3grid
 
 # The sliver removal reports what it did; --no-improve leaves CGAL's mesh.
 run 0 geo-mesh -v --cell-size 12 --improve-angle 14 --improve-passes 5 "$TESTDATA/layercake.gtc" -o improved.mesh
 expect_in err "improve: "
-expect_in err "below 14.0 deg"
+expect_in err "below 14.0 or above 170.0 deg"
 run 0 geo-mesh -v --cell-size 12 --no-improve "$TESTDATA/layercake.gtc" -o raw.mesh
 expect_not_in err "improve: "
 # Grading: fewer tetrahedra than the uniform size at the surfaces.

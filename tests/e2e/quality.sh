@@ -125,7 +125,24 @@ expect_in out "Subdomain 2 'upper'"
 for word in min_dihedral radius_ratio mmg_q ortho_skew b_normalized excellent "<=0.2" "####" "Result: PASS"; do
   expect_in out "$word"
 done
+expect_in out "Structure: 0 isolated vertices, 0 triangles on no tetrahedron, 0 faces of three or more tetrahedra, 0 boundary and interface faces with no triangle"
 [ ! -s err ] || fail "unexpected messages: $(cat err)"
+
+# Structure: a triangle on no tetrahedron (FLAC3D face groups need zone faces)
+# and an unused vertex fail; an interface face without its triangle is reported.
+awk '/^Vertices$/ { print; getline; print $1 + 1; next }
+     /^Triangles$/ { print "13 13 13 0"; print; getline; print; print "1 3 11 1"; next }
+     /^5 6 7 3$/ { next } { print }' cube.mesh > broken.mesh
+python3 - broken.mesh <<'PY'
+import sys  # the edit above: 13 vertices, 22 triangles (one stray, one interface face dropped)
+t = open(sys.argv[1]).read().split()
+assert t[t.index("Vertices") + 1] == "13" and t[t.index("Triangles") + 1] == "22", "broken.mesh is not as meant"
+PY
+run 1 geo-quality broken.mesh
+expect_in out "Structure: 1 isolated vertices, 1 triangles on no tetrahedron, 0 faces of three or more tetrahedra, 1 boundary and interface faces with no triangle (their surfaces' face groups have holes there)"
+expect_in err "geo-quality: error: broken.mesh: 1 vertices are used by no tetrahedron; first: 13"
+expect_in err "geo-quality: error: broken.mesh: 1 triangles are not a face of any tetrahedron (FLAC3D face groups must be zone faces); first: 1"
+expect_not_in err "face groups have holes"
 
 # Standard input, and -o writes the report to a file instead of stdout.
 run 0 geo-quality -o report.txt - < cube.mesh
@@ -141,6 +158,7 @@ def bad(c): sys.exit("non-JSON constant " + c)
 d = json.load(open(sys.argv[1]), parse_constant=bad)
 assert d["passed"] is True and d["failures"] == [], d["failures"]
 assert d["tetrahedra"] == 12 and d["vertices"] == 12 and d["triangles"] == 22
+assert d["structure"] == {"isolated_vertices": 0, "stray_triangles": 0, "crowded_faces": 0, "uncovered_faces": 0}, d["structure"]
 assert [s["name"] for s in d["subdomains"]] == ["lower", "upper"]
 w = d["whole_mesh"]["metrics"]
 for m in ("volume", "b", "b_normalized", "skew", "aspect_ratio", "orthogonality", "ortho_skew",

@@ -517,6 +517,74 @@ TEST(QualitySummary, NegativeAndZeroVolumesAreCountedAndFail) {
   EXPECT_TRUE(std::isnan(empty.whole[Metric::skew].stat(Stat::median)));
 }
 
+// Two tetrahedra of two subdomains on one face, with every boundary and
+// interface face as a triangle; then each fault a converter would trip on.
+TEST(QualityStructure, CountsWhatConvertersNeed) {
+  TetMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}};
+  m.tetrahedra = {{0, 1, 2, 3}, {0, 2, 1, 4}};
+  m.tetrahedron_refs = {1, 2};
+  m.triangles = {{0, 1, 2}, {0, 1, 3}, {1, 2, 3}, {0, 2, 3}, {0, 1, 4}, {1, 2, 4}, {0, 2, 4}};
+  m.triangle_refs.assign(m.triangles.size(), 1);
+  auto checked = [](const TetMesh& mesh) {
+    QualityReport r = compute_quality(mesh);
+    collect_failures(r);
+    return r;
+  };
+  QualityReport whole = checked(m);
+  EXPECT_TRUE(whole.structure.covered_checked);
+  EXPECT_EQ(whole.structure.uncovered_faces, 0u);
+  EXPECT_EQ(whole.structure.stray_triangles, 0u);
+  EXPECT_EQ(whole.structure.isolated_vertices, 0u);
+  EXPECT_EQ(whole.structure.crowded_faces, 0u);
+  EXPECT_TRUE(whole.failures.empty()) << whole.failures.front();
+
+  TetMesh holed = m;  // the interface's triangle left out
+  holed.triangles.erase(holed.triangles.begin());
+  holed.triangle_refs.pop_back();
+  QualityReport r = checked(holed);
+  EXPECT_EQ(r.structure.uncovered_faces, 1u);
+  EXPECT_TRUE(r.failures.empty()) << "reported, not a failure";
+  std::ostringstream holed_text;
+  write_quality_text(holed_text, r);
+  EXPECT_NE(holed_text.str().find("1 boundary and interface faces with no triangle (their surfaces' face groups have holes"),
+            std::string::npos) << holed_text.str();
+
+  TetMesh one_stratum = holed;  // one subdomain: that face is inside it and needs none
+  one_stratum.tetrahedron_refs = {1, 1};
+  EXPECT_EQ(checked(one_stratum).structure.uncovered_faces, 0u);
+
+  TetMesh stray = m;  // a triangle across both tetrahedra, and an unused vertex
+  stray.triangles.push_back({3, 4, 1});
+  stray.triangle_refs.push_back(1);
+  stray.vertices.push_back({5, 5, 5});
+  r = checked(stray);
+  EXPECT_EQ(r.structure.stray_triangles, 1u);
+  EXPECT_EQ(r.structure.first_stray, 7u);
+  EXPECT_EQ(r.structure.isolated_vertices, 1u);
+  EXPECT_EQ(r.structure.first_isolated, 5u);
+  ASSERT_EQ(r.failures.size(), 2u);
+  EXPECT_NE(r.failures[0].find("1 vertices are used by no tetrahedron; first: 6"), std::string::npos) << r.failures[0];
+  EXPECT_NE(r.failures[1].find("1 triangles are not a face of any tetrahedron"), std::string::npos) << r.failures[1];
+  EXPECT_NE(r.failures[1].find("first: 8"), std::string::npos) << r.failures[1];
+
+  TetMesh crowded = m;  // a third tetrahedron on the shared face
+  crowded.vertices.push_back({0.2, 0.2, 0.5});
+  crowded.tetrahedra.push_back({0, 1, 2, 5});
+  crowded.tetrahedron_refs.push_back(1);
+  EXPECT_EQ(checked(crowded).structure.crowded_faces, 1u);
+
+  TetMesh bare = m;  // no triangles at all: coverage is not asked
+  bare.triangles.clear();
+  bare.triangle_refs.clear();
+  r = checked(bare);
+  EXPECT_FALSE(r.structure.covered_checked);
+  EXPECT_TRUE(r.failures.empty());
+  std::ostringstream text;
+  write_quality_text(text, r);
+  EXPECT_NE(text.str().find("boundary and interface faces not checked (the mesh has no triangles)"), std::string::npos);
+}
+
 TEST(QualitySummary, OutOfRangeVertexIsAnError) {
   TetMesh m = tets_mesh({kCorner}, {});
   m.tetrahedra[0][2] = 99;
@@ -712,9 +780,12 @@ TEST(QualityFidelity, MislabelledOrRemovedStratumFails) {
   QualityReport r = compute_quality(removed);
   r.fidelity = check_fidelity(removed, model);
   collect_failures(r);
-  ASSERT_EQ(r.failures.size(), 1u);
-  EXPECT_NE(r.failures[0].find("stratum 2 'upper': mesh volume 0 against 4"), std::string::npos) << r.failures[0];
-  EXPECT_NE(r.failures[0].find("missing from the mesh"), std::string::npos) << r.failures[0];
+  // The removed tetrahedra leave their vertices and triangles behind: both fail too.
+  ASSERT_EQ(r.failures.size(), 3u);
+  EXPECT_NE(r.failures[0].find("vertices are used by no tetrahedron"), std::string::npos) << r.failures[0];
+  EXPECT_NE(r.failures[1].find("triangles are not a face of any tetrahedron"), std::string::npos) << r.failures[1];
+  EXPECT_NE(r.failures[2].find("stratum 2 'upper': mesh volume 0 against 4"), std::string::npos) << r.failures[2];
+  EXPECT_NE(r.failures[2].find("missing from the mesh"), std::string::npos) << r.failures[2];
 
   // Within the tolerance: passes when the limit is raised.
   EXPECT_TRUE(check_fidelity(mislabelled, model, {0.3, 0.01}).ok());

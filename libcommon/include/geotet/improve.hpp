@@ -16,6 +16,7 @@
 // (CGAL's parallel mesher leaves these, and no other flip can take them out).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
 
@@ -26,7 +27,12 @@ namespace geotet {
 class SurfaceIndex;
 
 struct ImproveOptions {
-  double target_angle = 12;  // degrees: tetrahedra below this minimum dihedral angle are worked on
+  // Degrees: tetrahedra with a dihedral angle under target_angle or over
+  // max_angle are worked on. Measured on the bundled example (faulted.obj,
+  // cell size 12, one thread): the minimum alone left two 177-degree
+  // tetrahedra; with 170 the largest is 167.7, the removal 0.48 -> 0.6 s.
+  double target_angle = 12;
+  double max_angle = 170;
   // Passes over the slivers; they stop early when nothing improves. Measured on
   // the faulted model with defaults: 30 passes left 10.4 degrees, 100 left 11.3,
   // for 0.3 s more (each pass visits only the tetrahedra below the target).
@@ -34,8 +40,9 @@ struct ImproveOptions {
 };
 
 struct ImproveReport {
-  std::size_t slivers_before = 0, slivers_after = 0;  // tetrahedra below the target
+  std::size_t slivers_before = 0, slivers_after = 0;  // tetrahedra with an angle past the target
   double min_dihedral_before = 0, min_dihedral_after = 0;
+  double max_dihedral_before = 0, max_dihedral_after = 0;
   std::size_t edge_removals = 0, face_flips = 0, vertex_moves = 0, edge_contractions = 0, edge_splits = 0;
   // Flat tetrahedra on a surface taken out by moving the surface's
   // diagonal under them (counted among the edge removals).
@@ -52,5 +59,8 @@ ImproveReport improve_mesh(TetMesh& mesh, const SurfaceIndex* surfaces, const Im
 // Minimum dihedral angle of a tetrahedron in degrees; negative when it is not
 // positively oriented (or flat).
 double min_dihedral_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3);
+// The smallest and the largest dihedral angle; {-1, 180} when it is not
+// positively oriented (or flat).
+std::array<double, 2> dihedral_extremes(const Point& p0, const Point& p1, const Point& p2, const Point& p3);
 
 }  // namespace geotet

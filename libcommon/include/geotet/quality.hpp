@@ -167,6 +167,20 @@ struct RequirementResult {
   std::string message;  // "min_dihedral min is 3.2 (whole mesh)"
 };
 
+// How the mesh's parts fit together, which converters rely on: FLAC3D's
+// face groups are faces of zones, ParaView's surfaces bound cells.
+struct MeshStructure {
+  std::size_t isolated_vertices = 0;  // used by no tetrahedron
+  std::size_t stray_triangles = 0;    // not a face of any tetrahedron
+  std::size_t crowded_faces = 0;      // faces of three or more tetrahedra (overlapping elements)
+  // Faces on the mesh's boundary or between two subdomains with no triangle;
+  // counted only when the mesh has triangles (covered_checked). Reported, not
+  // a failure: other meshers write triangles only for the surfaces asked for.
+  std::size_t uncovered_faces = 0;
+  bool covered_checked = false;
+  std::size_t first_isolated = 0, first_stray = 0;  // 0-based, when counted
+};
+
 struct QualityOptions {
   int bins = 20;
   std::size_t listed_bad = 10;  // how many negative/zero tetrahedra to name
@@ -178,6 +192,7 @@ struct QualityReport {
   GroupQuality whole;
   std::vector<GroupQuality> subdomains;  // by id
   std::vector<BadTetrahedron> bad;       // the first negative or zero volumes
+  MeshStructure structure;
   std::optional<FidelityReport> fidelity;
   std::vector<RequirementResult> requirements;
   std::vector<std::string> failures;     // "where: what"; the mesh fails when not empty
@@ -191,7 +206,8 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
 // Throws Error (exit 2) for a subdomain the mesh does not have.
 std::vector<RequirementResult> evaluate(const std::vector<Requirement>& requirements, const QualityReport& report);
 
-// Fills report.failures from the volumes, the fidelity check and the requirements.
+// Fills report.failures from the volumes, the structure (isolated vertices,
+// stray triangles, overlapping tetrahedra), the fidelity check and the requirements.
 void collect_failures(QualityReport& report);
 
 void write_quality_text(std::ostream& out, const QualityReport& report);

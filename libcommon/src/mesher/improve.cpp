@@ -13,6 +13,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
@@ -97,7 +98,11 @@ Groups by_vertex(std::size_t vertices, const std::vector<Element>& elements) {
 class Improver {
  public:
   Improver(TetMesh& mesh, const SurfaceIndex* surfaces, const ImproveOptions& options)
-      : mesh_(mesh), points_(mesh.vertices), surfaces_(surfaces), options_(options) {
+      : mesh_(mesh),
+        points_(mesh.vertices),
+        surfaces_(surfaces),
+        options_(options),
+        max_angle_scale_(options.target_angle / (180 - options.max_angle)) {
     tets_ = mesh.tetrahedra;
     refs_ = mesh.tetrahedron_refs;
     alive_.assign(tets_.size(), 1);
@@ -116,7 +121,8 @@ class Improver {
 
   ImproveReport run() {
     ImproveReport report;
-    report.min_dihedral_before = worst(&report.slivers_before);
+    const auto before = worst(&report.slivers_before);
+    report.min_dihedral_before = before[0], report.max_dihedral_before = before[1];
     const std::size_t max_splits =
         std::max(kMinSplits, static_cast<std::size_t>(kMaxSplitShare * static_cast<double>(points_.size())));
     for (int pass = 0; pass < options_.max_passes; ++pass) {
@@ -160,20 +166,32 @@ class Improver {
       }
       if (changes == 0) break;
     }
-    report.min_dihedral_after = worst(&report.slivers_after);
+    const auto after = worst(&report.slivers_after);
+    report.min_dihedral_after = after[0], report.max_dihedral_after = after[1];
     report.flat_on_surfaces = surface_diagonals_;
     write_back();
     return report;
   }
 
  private:
+  // What the sliver removal maximises: the smallest dihedral angle, or the
+  // largest one's distance from 180 scaled so that max_angle counts as
+  // target_angle, when that is smaller (a 177-degree angle makes as poor a
+  // zone as a 3-degree one, and the minimum alone let the removal make
+  // them); negative when the tetrahedron is inverted or flat.
+  double shape_from(const std::array<double, 2>& extremes) const {
+    return extremes[0] < 0 ? extremes[0] : std::min(extremes[0], max_angle_scale_ * (180 - extremes[1]));
+  }
+  double shape_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3) const {
+    return shape_from(dihedral_extremes(p0, p1, p2, p3));
+  }
   // A tetrahedron's minimum dihedral angle, remembered until one of its
   // vertices moves (each pass rescans every tetrahedron, and few change).
   double quality(std::uint32_t t) const {
     double& q = quality_[t];
     if (std::isnan(q)) {
       const Tetrahedron& k = tets_[t];
-      q = min_dihedral_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
+      q = shape_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
     }
     return q;
   }
@@ -194,16 +212,34 @@ class Improver {
     return q;
   }
 
-  double worst(std::size_t* below_target) const {
-    double w = 180;
-    *below_target = 0;
-    const std::vector<double> q = qualities();
-    for (std::uint32_t t = 0; t < tets_.size(); ++t)
-      if (alive_[t]) {
-        w = std::min(w, q[t]);
-        *below_target += q[t] < options_.target_angle;
-      }
-    return w;
+  // Counts the tetrahedra past the target into *below_target and returns
+  // the smallest and largest dihedral angle of the mesh; fills the cache of
+  // qualities on the way (one computation of the angles serves both).
+  std::array<double, 2> worst(std::size_t* below_target) const {
+    struct Tally {
+      double smallest = 180, largest = 0;
+      std::size_t below = 0;
+    };
+    const Tally all = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, tets_.size(), 4096), Tally{},
+        [&](const tbb::blocked_range<std::size_t>& r, Tally tally) {
+          for (std::size_t t = r.begin(); t != r.end(); ++t) {
+            if (!alive_[t]) continue;
+            const Tetrahedron& k = tets_[t];
+            const auto x = dihedral_extremes(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
+            const double q = shape_from(x);
+            quality_[t] = q;  // its own slot: the same values with any number of threads
+            tally.smallest = std::min(tally.smallest, x[0]);
+            tally.largest = std::max(tally.largest, x[1]);
+            tally.below += q < options_.target_angle;
+          }
+          return tally;
+        },
+        [](const Tally& a, const Tally& b) {
+          return Tally{std::min(a.smallest, b.smallest), std::max(a.largest, b.largest), a.below + b.below};
+        });
+    *below_target = all.below;
+    return {all.smallest, all.largest};
   }
 
   void classify_vertices() {
@@ -335,7 +371,7 @@ class Improver {
     for (std::uint32_t t : incident_[v]) {
       std::array<Point, 4> q;
       for (int i = 0; i < 4; ++i) q[i] = tets_[t][i] == v ? p : points_[tets_[t][i]];
-      const double a = min_dihedral_angle(q[0], q[1], q[2], q[3]);
+      const double a = shape_angle(q[0], q[1], q[2], q[3]);
       if (a < w) {
         w = a;
         if (worst_tet) *worst_tet = t;
@@ -348,7 +384,7 @@ class Improver {
   double tet_quality_with(std::uint32_t t, std::uint32_t v, const Point& p) const {
     std::array<Point, 4> q;
     for (int i = 0; i < 4; ++i) q[i] = tets_[t][i] == v ? p : points_[tets_[t][i]];
-    return min_dihedral_angle(q[0], q[1], q[2], q[3]);
+    return shape_angle(q[0], q[1], q[2], q[3]);
   }
 
   // The direction restricted to v's freedom; zero when what is left is
@@ -597,7 +633,7 @@ class Improver {
       const Point& pi = points_[ring[i]];
       const Point& pk = points_[ring[k]];
       const Point& pj = points_[ring[j]];
-      return std::min(min_dihedral_angle(pi, pk, pj, points_[b]), min_dihedral_angle(pi, pj, pk, points_[a]));
+      return std::min(shape_angle(pi, pk, pj, points_[b]), shape_angle(pi, pj, pk, points_[a]));
     };
     constexpr double kNone = std::numeric_limits<double>::infinity();
     std::array<std::array<double, kMaxRing>, kMaxRing> best{};
@@ -678,7 +714,7 @@ class Improver {
     const std::array<Tetrahedron, 3> made{Tetrahedron{a, b, e, d}, Tetrahedron{b, c, e, d}, Tetrahedron{c, a, e, d}};
     double after = 180;
     for (const Tetrahedron& k : made)
-      after = std::min(after, min_dihedral_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]));
+      after = std::min(after, shape_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]));
     const double before = std::min(quality(t), quality(other));
     if (!(after > before + kMinGain) || after <= 0) return false;
     const int ref = refs_[t];
@@ -715,7 +751,7 @@ class Improver {
         continue;
       }
       std::replace(k.begin(), k.end(), a, b);
-      const double q = min_dihedral_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
+      const double q = shape_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]);
       after = std::min(after, q);
       if (after <= 0) return false;
       cone.push_back(k);
@@ -811,6 +847,7 @@ class Improver {
   std::vector<Point> points_;
   const SurfaceIndex* surfaces_;
   ImproveOptions options_;
+  double max_angle_scale_;  // target_angle / (180 - max_angle)
   std::vector<Tetrahedron> tets_;
   std::vector<int> refs_;
   std::vector<char> alive_;
@@ -829,13 +866,13 @@ class Improver {
 
 }  // namespace
 
-double min_dihedral_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
+std::array<double, 2> dihedral_extremes(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
   const std::array<const Point*, 4> p{&p0, &p1, &p2, &p3};
   const double volume6 = dot(p1 - p0, cross(p2 - p0, p3 - p0));
   double longest = 0;
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) longest = std::max(longest, dot(*p[i] - *p[j], *p[i] - *p[j]));
-  if (!(volume6 > 1e-12 * longest * std::sqrt(longest))) return -1;
+  if (!(volume6 > 1e-12 * longest * std::sqrt(longest))) return {-1, 180};
   // Outward area normals of the faces opposite each vertex.
   std::array<Point, 4> normal;
   std::array<double, 4> length;
@@ -848,11 +885,19 @@ double min_dihedral_angle(const Point& p0, const Point& p1, const Point& p2, con
     normal[i] = n;
     length[i] = norm(n);
   }
-  double largest_cosine = -1;
+  double largest_cosine = -1, smallest_cosine = 1;
   for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j)
-      largest_cosine = std::max(largest_cosine, -dot(normal[i], normal[j]) / (length[i] * length[j]));
-  return std::acos(std::clamp(largest_cosine, -1.0, 1.0)) * kRadiansToDegrees;
+    for (int j = i + 1; j < 4; ++j) {
+      const double cosine = -dot(normal[i], normal[j]) / (length[i] * length[j]);
+      largest_cosine = std::max(largest_cosine, cosine);
+      smallest_cosine = std::min(smallest_cosine, cosine);
+    }
+  return {std::acos(std::clamp(largest_cosine, -1.0, 1.0)) * kRadiansToDegrees,
+          std::acos(std::clamp(smallest_cosine, -1.0, 1.0)) * kRadiansToDegrees};
+}
+
+double min_dihedral_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
+  return dihedral_extremes(p0, p1, p2, p3)[0];
 }
 
 ImproveReport improve_mesh(TetMesh& mesh, const SurfaceIndex* surfaces, const ImproveOptions& options) {

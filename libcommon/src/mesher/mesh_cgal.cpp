@@ -484,9 +484,8 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
     if (flip) std::swap(tri[1], tri[2]);
     return {tri, static_cast<int>(source.surface) + 1};
   };
-  std::size_t unmatched = 0, written = 0;
+  std::size_t unmatched = 0;
   auto add = [&](const std::pair<Triangle, int>& facet) {
-    ++written;
     if (facet.second == 0) {
       ++unmatched;
     } else {
@@ -497,8 +496,12 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
   // One pass over the cells of the complex, in CGAL's order: the
   // tetrahedron, checked on the coordinates as written, then the surface
   // facets the cell writes: the facet's only cell in the complex, or of two
-  // the one made first. (CGAL's facets_in_complex visits every facet of the
-  // triangulation: 0.04 s at 250k tetrahedra.)
+  // the one made first. A facet of CGAL's complex with no cell in the
+  // complex on either side bounds no tetrahedron (seen on the faulted
+  // model's side planes, 8-20 of them at 250k tetrahedra with two threads);
+  // written, it would be a stray triangle that FLAC3D's face groups cannot
+  // take, so it is left out.
+  std::size_t surface_facets = 0;
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
     Tetrahedron t{id(c->vertex(0)), id(c->vertex(1)), id(c->vertex(2)), id(c->vertex(3))};
     if (CGAL::orientation(cgal_point(t[0]), cgal_point(t[1]), cgal_point(t[2]), cgal_point(t[3])) == CGAL::NEGATIVE) {
@@ -511,23 +514,13 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
       if (!c->is_facet_on_surface(i)) continue;
       const auto mirror = c->neighbor(i);
       if (c3t3.is_in_complex(mirror) && mirror->time_stamp() < c->time_stamp()) continue;
+      ++surface_facets;
       add(surface_triangle(c, i));
     }
   }
-  // Facets of the complex with no cell in it (outside every stratum on both
-  // sides), if any: CGAL's whole list, sequentially (they may add vertices).
-  if (const std::size_t facets = c3t3.number_of_facets_in_complex(); written != facets) {
-    if (run.note)
-      run.note(std::to_string(facets - written) +
-               " surface triangles of CGAL's complex have no tetrahedron on either side; written as triangles");
-    for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
-      // Seen from a finite cell: the infinite one's opposite vertex has no meaningful point.
-      const auto facet = c3t3.triangulation().is_infinite(f->first) ? c3t3.triangulation().mirror_facet(*f) : *f;
-      const auto [cell, i] = facet;
-      if (c3t3.is_in_complex(cell) || c3t3.is_in_complex(cell->neighbor(i))) continue;
-      add(surface_triangle(cell, i));
-    }
-  }
+  if (const std::size_t facets = c3t3.number_of_facets_in_complex(); facets != surface_facets && run.note)
+    run.note(std::to_string(facets - surface_facets) +
+             " surface triangles of CGAL's complex bound no tetrahedron; left out");
   if (unmatched > 0 && run.note)
     run.note(std::to_string(unmatched) + " boundary triangles had a patch id of no input surface and were left out");
   // Feature edges from each curve vertex's neighbours along its curves, not

@@ -398,9 +398,11 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
                       result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}};
       const std::string flats =
           r.flat_on_surfaces > 0 ? std::to_string(r.flat_on_surfaces) + " of them under flat tetrahedra on a surface, " : "";
+      const double target = options.improvement.target_angle;
       phase.outcome = std::to_string(r.slivers_before) + " -> " + std::to_string(r.slivers_after) + " below " +
-                      fixed(options.improvement.target_angle, 1) + " deg, min " + fixed(r.min_dihedral_before, 2) +
-                      " -> " + fixed(r.min_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
+                      fixed(target, 1) + " or above " + fixed(options.improvement.max_angle, 1) + " deg, min " +
+                      fixed(r.min_dihedral_before, 2) + " -> " + fixed(r.min_dihedral_after, 2) + ", max " +
+                      fixed(r.max_dihedral_before, 2) + " -> " + fixed(r.max_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
                       " edge removals, " + flats + std::to_string(r.face_flips) + " face flips, " +
                       std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) +
                       " contractions, " + std::to_string(r.edge_splits) + " splits, " + std::to_string(r.passes) +
