@@ -684,8 +684,7 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   Domain domain(polyhedra.begin(), polyhedra.end(), pairs.begin(), pairs.end(), &random);
   polyhedra.clear();
   domain.detect_features(run.options.feature_angle);  // also protects borders; renumbers patches
-  const int threads =
-      run.options.threads > 0 ? run.options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = thread_count(run.options);
   // The voxel locator: with several threads, built on a thread of its own
   // while CGAL protects the curves (which runs on one), installed before the
   // first query that uses it.

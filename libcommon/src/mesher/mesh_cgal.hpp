@@ -3,6 +3,7 @@
 // headers (mesh_cgal.cpp). No CGAL here.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <string>
@@ -48,6 +49,11 @@ struct MeshStopped {
   std::string phase;
   bool max_vertices = false;
 };
+
+// The threads a run uses: --threads, or every core for 0.
+inline int thread_count(const MeshOptions& options) {
+  return options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
 
 // Four significant digits: sizes and thicknesses in messages (sizing.cpp).
 std::string format_number(double v);

@@ -310,7 +310,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     throw Error("--max-memory", "must be 0 (none) or a size such as 4G");
 
   // --threads bounds every parallel loop of the run, ours and CGAL's.
-  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = detail::thread_count(options);
   const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
                                         static_cast<std::size_t>(std::max(1, threads)));
   detail::Background background;  // joined on the way out
