@@ -290,12 +290,14 @@ namespace {
 // the uses of one face are adjacent. Run after the vertex ids are checked.
 MeshStructure check_structure(const TetMesh& mesh) {
   MeshStructure s;
+  // 16 bytes a use (a mesh of 2.5M tetrahedra makes 10M of them).
   struct FaceUse {
     std::array<std::uint32_t, 3> v;  // sorted
-    std::uint32_t of;                // tetrahedron index, or kTriangle
-    int ref;                         // the tetrahedron's subdomain
+    std::uint32_t of;                // tetrahedron index, or kTriangle | triangle index
   };
-  constexpr std::uint32_t kTriangle = std::numeric_limits<std::uint32_t>::max();
+  constexpr std::uint32_t kTriangle = 0x80000000u;
+  if (mesh.tetrahedra.size() >= kTriangle || mesh.triangles.size() >= kTriangle)
+    throw Error("", "the structure check takes at most 2^31 tetrahedra and triangles");
   std::vector<FaceUse> uses;
   uses.reserve(4 * mesh.tetrahedra.size() + mesh.triangles.size());
   auto sorted = [](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
@@ -306,33 +308,33 @@ MeshStructure check_structure(const TetMesh& mesh) {
   std::vector<char> used(mesh.vertices.size(), 0);
   for (std::size_t t = 0; t < mesh.tetrahedra.size(); ++t) {
     const Tetrahedron& e = mesh.tetrahedra[t];
-    const int ref = t < mesh.tetrahedron_refs.size() ? mesh.tetrahedron_refs[t] : 0;
     for (int i = 0; i < 4; ++i) {
       used[e[i]] = 1;
-      uses.push_back({sorted(e[(i + 1) & 3], e[(i + 2) & 3], e[(i + 3) & 3]), static_cast<std::uint32_t>(t), ref});
+      uses.push_back({sorted(e[(i + 1) & 3], e[(i + 2) & 3], e[(i + 3) & 3]), static_cast<std::uint32_t>(t)});
     }
   }
   for (std::size_t v = 0; v < used.size(); ++v)
     if (!used[v] && s.isolated_vertices++ == 0) s.first_isolated = v;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const Triangle& f = mesh.triangles[t];
-    uses.push_back({sorted(f[0], f[1], f[2]), kTriangle, static_cast<int>(t)});
+    uses.push_back({sorted(f[0], f[1], f[2]), kTriangle | static_cast<std::uint32_t>(t)});
   }
-  std::sort(uses.begin(), uses.end(), [](const FaceUse& a, const FaceUse& b) {
-    return a.v != b.v ? a.v < b.v : a.of != b.of ? a.of < b.of : a.ref < b.ref;
-  });
+  std::sort(uses.begin(), uses.end(),
+            [](const FaceUse& a, const FaceUse& b) { return a.v != b.v ? a.v < b.v : a.of < b.of; });
+  auto ref_of = [&](std::uint32_t t) { return t < mesh.tetrahedron_refs.size() ? mesh.tetrahedron_refs[t] : 0; };
   s.covered_checked = !mesh.triangles.empty();
   for (std::size_t i = 0; i < uses.size();) {
     std::size_t j = i;
     std::size_t tets = 0;
-    while (j < uses.size() && uses[j].v == uses[i].v) tets += uses[j++].of != kTriangle;
+    while (j < uses.size() && uses[j].v == uses[i].v) tets += (uses[j++].of & kTriangle) == 0;
     const std::size_t triangles = j - i - tets;  // after the tetrahedra: kTriangle sorts last
     if (tets > 2) ++s.crowded_faces;
     if (tets == 0) {
-      for (std::size_t k = i; k < j; ++k)
-        if (s.stray_triangles++ == 0 || static_cast<std::size_t>(uses[k].ref) < s.first_stray)
-          s.first_stray = static_cast<std::size_t>(uses[k].ref);
-    } else if (s.covered_checked && triangles == 0 && (tets == 1 || (tets == 2 && uses[i].ref != uses[i + 1].ref))) {
+      if (s.stray_triangles == 0) s.first_stray = uses[i].of & ~kTriangle;  // the smallest index of its face
+      for (std::size_t k = i; k < j; ++k) s.first_stray = std::min<std::size_t>(s.first_stray, uses[k].of & ~kTriangle);
+      s.stray_triangles += triangles;
+    } else if (s.covered_checked && triangles == 0 &&
+               (tets == 1 || (tets == 2 && ref_of(uses[i].of) != ref_of(uses[i + 1].of)))) {
       ++s.uncovered_faces;
     }
     i = j;
