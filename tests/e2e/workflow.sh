@@ -34,6 +34,9 @@ echo "make -j2: $((SECONDS - start)) s"
 for f in $outputs; do [ -s "main/$f" ] || fail "make did not write $f"; done
 ls main/plots/*.svg >/dev/null 2>&1 || fail "no quality plots"
 expect_in main/quality.txt "Result: PASS"
+# The sliver removal bounds the largest dihedral angle too (two 177-degree
+# tetrahedra here when it maximised the smallest angle alone).
+run 0 geo-quality main/model.mesh -o /dev/null --require 'max_dihedral<=170' --require 'min_dihedral>=12'
 expect_in main/validate.txt "result: VALID surface complex"
 expect_in main/model.f3grid 'ZGROUP "thin1" SLOT "Default"'
 # The picture: well-formed SVG, triangles drawn, one legend entry per stratum.

@@ -100,7 +100,7 @@ class Improver {
  public:
   Improver(TetMesh& mesh, const SurfaceIndex* surfaces, const ImproveOptions& options)
       : mesh_(mesh),
-        points_(std::move(mesh.vertices)),  // moved, not copied (0.03 s at 250k tetrahedra); write_back returns them
+        points_(std::move(mesh.vertices)),  // moved, not copied (0.01-0.02 s at 250k tetrahedra); write_back returns them
         surfaces_(surfaces),
         options_(options),
         max_angle_scale_(options.target_angle / (180 - options.max_angle)) {
@@ -186,7 +186,7 @@ class Improver {
   double shape_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3) const {
     return shape_from(dihedral_extremes(p0, p1, p2, p3));
   }
-  // A tetrahedron's minimum dihedral angle, remembered until one of its
+  // A tetrahedron's shape angle (above), remembered until one of its
   // vertices moves (each pass rescans every tetrahedron, and few change).
   double quality(std::uint32_t t) const {
     double& q = quality_[t];
