@@ -286,58 +286,75 @@ const GroupQuality* QualityReport::find_group(const std::string& subdomain) cons
 
 namespace {
 
-// Every face of every tetrahedron and every triangle, sorted by its vertices:
-// the uses of one face are adjacent. Run after the vertex ids are checked.
+// Every face of every tetrahedron and every triangle, grouped by its smallest
+// vertex (a counting sort) and sorted within each group, so the uses of one
+// face are adjacent. (One sort of all of them took 0.9 s for 1M tetrahedra,
+// more than the metrics; the groups are a few dozen uses each.) Run after the
+// vertex ids are checked.
 MeshStructure check_structure(const TetMesh& mesh) {
   MeshStructure s;
-  // 16 bytes a use (a mesh of 2.5M tetrahedra makes 10M of them).
   struct FaceUse {
-    std::array<std::uint32_t, 3> v;  // sorted
-    std::uint32_t of;                // tetrahedron index, or kTriangle | triangle index
+    std::uint32_t b, c;  // the face's other two vertices, b < c
+    std::uint32_t of;    // tetrahedron index, or kTriangle | triangle index
+    bool operator<(const FaceUse& o) const { return b != o.b ? b < o.b : c != o.c ? c < o.c : of < o.of; }
   };
   constexpr std::uint32_t kTriangle = 0x80000000u;
   if (mesh.tetrahedra.size() >= kTriangle || mesh.triangles.size() >= kTriangle)
     throw Error("", "the structure check takes at most 2^31 tetrahedra and triangles");
-  std::vector<FaceUse> uses;
-  uses.reserve(4 * mesh.tetrahedra.size() + mesh.triangles.size());
-  auto sorted = [](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-    std::array<std::uint32_t, 3> v{a, b, c};
-    std::sort(v.begin(), v.end());
-    return v;
-  };
-  std::vector<char> used(mesh.vertices.size(), 0);
-  for (std::size_t t = 0; t < mesh.tetrahedra.size(); ++t) {
-    const Tetrahedron& e = mesh.tetrahedra[t];
-    for (int i = 0; i < 4; ++i) {
-      used[e[i]] = 1;
-      uses.push_back({sorted(e[(i + 1) & 3], e[(i + 2) & 3], e[(i + 3) & 3]), static_cast<std::uint32_t>(t)});
+  const std::size_t nv = mesh.vertices.size();
+  // Calls add(a, use) for every face use, a its smallest vertex.
+  auto for_each_use = [&](const auto& add) {
+    auto face = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uint32_t of) {
+      if (x > y) std::swap(x, y);
+      if (y > z) std::swap(y, z);
+      if (x > y) std::swap(x, y);
+      add(x, FaceUse{y, z, of});
+    };
+    for (std::size_t t = 0; t < mesh.tetrahedra.size(); ++t) {
+      const Tetrahedron& e = mesh.tetrahedra[t];
+      for (int i = 0; i < 4; ++i) face(e[(i + 1) & 3], e[(i + 2) & 3], e[(i + 3) & 3], static_cast<std::uint32_t>(t));
     }
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const Triangle& f = mesh.triangles[t];
+      face(f[0], f[1], f[2], kTriangle | static_cast<std::uint32_t>(t));
+    }
+  };
+  std::vector<std::size_t> start(nv + 1, 0);
+  for_each_use([&](std::uint32_t a, const FaceUse&) { ++start[a + 1]; });
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<FaceUse> uses(start[nv]);
+  {
+    std::vector<std::size_t> next(start.begin(), start.end() - 1);
+    for_each_use([&](std::uint32_t a, const FaceUse& u) { uses[next[a]++] = u; });
   }
-  for (std::size_t v = 0; v < used.size(); ++v)
+  std::vector<char> used(nv, 0);
+  for (const Tetrahedron& e : mesh.tetrahedra)
+    for (std::uint32_t v : e) used[v] = 1;
+  for (std::size_t v = 0; v < nv; ++v)
     if (!used[v] && s.isolated_vertices++ == 0) s.first_isolated = v;
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Triangle& f = mesh.triangles[t];
-    uses.push_back({sorted(f[0], f[1], f[2]), kTriangle | static_cast<std::uint32_t>(t)});
-  }
-  std::sort(uses.begin(), uses.end(),
-            [](const FaceUse& a, const FaceUse& b) { return a.v != b.v ? a.v < b.v : a.of < b.of; });
+
   auto ref_of = [&](std::uint32_t t) { return t < mesh.tetrahedron_refs.size() ? mesh.tetrahedron_refs[t] : 0; };
   s.covered_checked = !mesh.triangles.empty();
-  for (std::size_t i = 0; i < uses.size();) {
-    std::size_t j = i;
-    std::size_t tets = 0;
-    while (j < uses.size() && uses[j].v == uses[i].v) tets += (uses[j++].of & kTriangle) == 0;
-    const std::size_t triangles = j - i - tets;  // after the tetrahedra: kTriangle sorts last
-    if (tets > 2) ++s.crowded_faces;
-    if (tets == 0) {
-      if (s.stray_triangles == 0) s.first_stray = uses[i].of & ~kTriangle;  // the smallest index of its face
-      for (std::size_t k = i; k < j; ++k) s.first_stray = std::min<std::size_t>(s.first_stray, uses[k].of & ~kTriangle);
-      s.stray_triangles += triangles;
-    } else if (s.covered_checked && triangles == 0 &&
-               (tets == 1 || (tets == 2 && ref_of(uses[i].of) != ref_of(uses[i + 1].of)))) {
-      ++s.uncovered_faces;
+  for (std::size_t a = 0; a < nv; ++a) {
+    FaceUse* first = uses.data() + start[a];
+    FaceUse* last = uses.data() + start[a + 1];
+    std::sort(first, last);
+    for (FaceUse* i = first; i != last;) {
+      FaceUse* j = i;
+      std::size_t tets = 0;
+      while (j != last && j->b == i->b && j->c == i->c) tets += ((j++)->of & kTriangle) == 0;
+      const std::size_t triangles = static_cast<std::size_t>(j - i) - tets;  // after the tetrahedra: kTriangle sorts last
+      if (tets > 2) ++s.crowded_faces;
+      if (tets == 0) {
+        if (s.stray_triangles == 0) s.first_stray = i->of & ~kTriangle;
+        for (FaceUse* k = i; k != j; ++k) s.first_stray = std::min<std::size_t>(s.first_stray, k->of & ~kTriangle);
+        s.stray_triangles += triangles;
+      } else if (s.covered_checked && triangles == 0 &&
+                 (tets == 1 || (tets == 2 && ref_of(i->of) != ref_of((i + 1)->of)))) {
+        ++s.uncovered_faces;
+      }
+      i = j;
     }
-    i = j;
   }
   return s;
 }
