@@ -287,75 +287,68 @@ const GroupQuality* QualityReport::find_group(const std::string& subdomain) cons
 namespace {
 
 // Every face of every tetrahedron and every triangle, grouped by its smallest
-// vertex (a counting sort) and sorted within each group, so the uses of one
-// face are adjacent. (One sort of all of them took 0.9 s for 1M tetrahedra,
-// more than the metrics; the groups are a few dozen uses each.) Run after the
-// vertex ids are checked.
+// vertex (Groups, topology.hpp) and sorted within each group, so the uses of
+// one face are adjacent. (One sort of all of them took 0.9 s for 1M
+// tetrahedra, more than the metrics; a group is a few dozen uses.) Run after
+// the vertex ids are checked.
 MeshStructure check_structure(const TetMesh& mesh) {
   MeshStructure s;
+  // Use u < 4 n is face u % 4 of tetrahedron u / 4 (opposite that corner),
+  // then the triangles.
+  const std::size_t tet_uses = 4 * mesh.tetrahedra.size();
   struct FaceUse {
-    std::uint32_t b, c;  // the face's other two vertices, b < c
-    std::uint32_t of;    // tetrahedron index, or kTriangle | triangle index
-    bool operator<(const FaceUse& o) const { return b != o.b ? b < o.b : c != o.c ? c < o.c : of < o.of; }
+    std::array<std::uint32_t, 3> v;  // sorted
+    std::size_t use;
+    bool operator<(const FaceUse& o) const { return v != o.v ? v < o.v : use < o.use; }
   };
-  constexpr std::uint32_t kTriangle = 0x80000000u;
-  if (mesh.tetrahedra.size() >= kTriangle || mesh.triangles.size() >= kTriangle)
-    throw Error("", "the structure check takes at most 2^31 tetrahedra and triangles");
+  auto face_use = [&](std::size_t u) {
+    std::array<std::uint32_t, 3> v;
+    if (u < tet_uses) {
+      const Tetrahedron& e = mesh.tetrahedra[u / 4];
+      const std::size_t i = u % 4;
+      v = {e[(i + 1) & 3], e[(i + 2) & 3], e[(i + 3) & 3]};
+    } else {
+      v = mesh.triangles[u - tet_uses];
+    }
+    std::sort(v.begin(), v.end());
+    return FaceUse{v, u};
+  };
   const std::size_t nv = mesh.vertices.size();
-  // Calls add(a, use) for every face use, a its smallest vertex.
-  auto for_each_use = [&](const auto& add) {
-    auto face = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uint32_t of) {
-      if (x > y) std::swap(x, y);
-      if (y > z) std::swap(y, z);
-      if (x > y) std::swap(x, y);
-      add(x, FaceUse{y, z, of});
-    };
-    for (std::size_t t = 0; t < mesh.tetrahedra.size(); ++t) {
-      const Tetrahedron& e = mesh.tetrahedra[t];
-      for (int i = 0; i < 4; ++i) face(e[(i + 1) & 3], e[(i + 2) & 3], e[(i + 3) & 3], static_cast<std::uint32_t>(t));
-    }
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-      const Triangle& f = mesh.triangles[t];
-      face(f[0], f[1], f[2], kTriangle | static_cast<std::uint32_t>(t));
-    }
-  };
-  std::vector<std::size_t> start(nv + 1, 0);
-  for_each_use([&](std::uint32_t a, const FaceUse&) { ++start[a + 1]; });
-  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  std::vector<FaceUse> uses(start[nv]);
-  {
-    std::vector<std::size_t> next(start.begin(), start.end() - 1);
-    for_each_use([&](std::uint32_t a, const FaceUse& u) { uses[next[a]++] = u; });
-  }
+  const Groups by_smallest(nv, tet_uses + mesh.triangles.size(),
+                           [&](std::size_t u, const auto& add) { add(face_use(u).v[0]); });
+
   std::vector<char> used(nv, 0);
   for (const Tetrahedron& e : mesh.tetrahedra)
     for (std::uint32_t v : e) used[v] = 1;
   for (std::size_t v = 0; v < nv; ++v)
     if (!used[v] && s.isolated_vertices++ == 0) s.first_isolated = v;
 
-  auto ref_of = [&](std::uint32_t t) { return t < mesh.tetrahedron_refs.size() ? mesh.tetrahedron_refs[t] : 0; };
+  auto ref_of = [&](std::size_t u) {
+    const std::size_t t = u / 4;
+    return t < mesh.tetrahedron_refs.size() ? mesh.tetrahedron_refs[t] : 0;
+  };
   s.covered_checked = !mesh.triangles.empty();
+  std::size_t first_stray = std::numeric_limits<std::size_t>::max();
+  std::vector<FaceUse> group;
   for (std::size_t a = 0; a < nv; ++a) {
-    FaceUse* first = uses.data() + start[a];
-    FaceUse* last = uses.data() + start[a + 1];
-    std::sort(first, last);
-    for (FaceUse* i = first; i != last;) {
-      FaceUse* j = i;
-      std::size_t tets = 0;
-      while (j != last && j->b == i->b && j->c == i->c) tets += ((j++)->of & kTriangle) == 0;
-      const std::size_t triangles = static_cast<std::size_t>(j - i) - tets;  // after the tetrahedra: kTriangle sorts last
+    group.clear();
+    for (std::size_t u : by_smallest[a]) group.push_back(face_use(u));
+    std::sort(group.begin(), group.end());  // a face's tetrahedra before its triangles
+    for (std::size_t i = 0; i < group.size();) {
+      std::size_t j = i, tets = 0;
+      while (j < group.size() && group[j].v == group[i].v) tets += group[j++].use < tet_uses;
       if (tets > 2) ++s.crowded_faces;
       if (tets == 0) {
-        if (s.stray_triangles == 0) s.first_stray = i->of & ~kTriangle;
-        for (FaceUse* k = i; k != j; ++k) s.first_stray = std::min<std::size_t>(s.first_stray, k->of & ~kTriangle);
-        s.stray_triangles += triangles;
-      } else if (s.covered_checked && triangles == 0 &&
-                 (tets == 1 || (tets == 2 && ref_of(i->of) != ref_of((i + 1)->of)))) {
+        s.stray_triangles += j - i;
+        first_stray = std::min(first_stray, group[i].use - tet_uses);
+      } else if (s.covered_checked && j - i == tets &&
+                 (tets == 1 || (tets == 2 && ref_of(group[i].use) != ref_of(group[i + 1].use)))) {
         ++s.uncovered_faces;
       }
       i = j;
     }
   }
+  if (s.stray_triangles > 0) s.first_stray = first_stray;
   return s;
 }
 

@@ -312,7 +312,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // --threads bounds every parallel loop of the run, ours and CGAL's.
   const int threads = detail::thread_count(options);
   const tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
-                                        static_cast<std::size_t>(std::max(1, threads)));
+                                        static_cast<std::size_t>(threads));
   detail::Background background;  // joined on the way out
 
   std::atomic<bool> stop{false};
