@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   app.add_flag("--improve,!--no-improve", o.improve,
                "Run (or not) our sliver removal after CGAL's optimisers: flips and smoothing (default on)");
   app.add_option("--improve-angle", o.improvement.target_angle,
-                 "Sliver removal works on tetrahedra below this dihedral angle, degrees")
+                 "Sliver removal works on tetrahedra with a dihedral angle below this (and on those above 170), degrees")
       ->default_val(o.improvement.target_angle);
   app.add_option("--improve-passes", o.improvement.max_passes, "Most sliver-removal passes")
       ->default_val(o.improvement.max_passes);
