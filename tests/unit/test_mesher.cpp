@@ -915,3 +915,46 @@ TEST(MesherHardPlaces, CloseCurvesAreReportedWithTheSizeTheyForce) {
   plan.edge_size = 0.15;  // finer than the gap: nothing to report
   EXPECT_TRUE(hard_places(strip, plan).messages.empty());
 }
+
+// Our placement of the protecting balls (mesh_cgal.cpp) against CGAL's own
+// rules, with CGAL's refine_balls as the judge: run on our finished layout
+// anyway (verify_ball_placement), it must change no ball, on every testdata
+// model at its default sizes (the faulted model's close curves, the lens's
+// closed curves, the hard corner's 1-degree branch line) and at the bench
+// size. The mesh from our balls passes every check, as does the one from
+// CGAL's one-by-one placement (cgal_ball_placement, also the fallback).
+TEST(MesherProtection, OurBallsHoldCgalsRulesAndMeshLikeCgals) {
+  struct Case {
+    std::string model;
+    std::optional<double> cell_size;
+  };
+  for (const Case& c : {Case{"layercake", {}}, Case{"lens", {}}, Case{"faulted", {}}, Case{"faulted", 2.2},
+                        Case{"hardcorner", {}}}) {
+    const std::string label = c.model + (c.cell_size ? ", cell size 2.2" : ", defaults");
+    if (!exists(testdata(c.model + ".gtc"))) GTEST_SKIP() << c.model << " is absent";
+    const SurfaceComplex complex = read_testdata(c.model);
+    MeshOptions o;
+    o.cell_size = c.cell_size;
+    o.threads = 1;
+    o.improve = false;  // the protection is what is tested; the sliver removal has its own tests
+    o.verify_ball_placement = true;
+    std::vector<std::string> notes;
+    const MeshResult ours = mesh_complex(complex, o, {}, {}, [&](const std::string& m) { notes.push_back(m); });
+    std::string placement;
+    for (const std::string& n : notes)
+      if (n.rfind("protection: ", 0) == 0) placement = n;
+    std::cout << "[ mesh     ] " << label << ": " << placement << "\n";
+    EXPECT_NE(placement.find("CGAL's rules hold: its check, run to verify, changed 0 balls"), std::string::npos)
+        << label << ": " << placement;
+    const HardPlaces places = hard_places(complex, ours.sizing);  // the 1-degree wedge's triangles
+    check_mesh(complex, ours.mesh, label, largest_facet_distance(ours), &places);
+    if (c.model == "hardcorner" || c.cell_size) continue;  // CGAL's own on the quick models only
+    o.verify_ball_placement = false;
+    o.cgal_ball_placement = true;
+    notes.clear();
+    const MeshResult theirs = mesh_complex(complex, o, {}, {}, [&](const std::string& m) { notes.push_back(m); });
+    EXPECT_NE(std::find(notes.begin(), notes.end(), "protection: balls placed by CGAL, one by one"), notes.end())
+        << label;
+    check_mesh(complex, theirs.mesh, label + ", CGAL's placement", largest_facet_distance(theirs));
+  }
+}

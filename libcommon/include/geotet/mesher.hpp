@@ -57,6 +57,14 @@ struct MeshOptions {
   double facet_angle = 25;   // degrees, lower bound on surface triangle angles
   double radius_edge = 3;    // upper bound on a tetrahedron's circumradius / shortest edge
   double feature_angle = 60; // degrees: edges sharper than this become protected curves
+  // The first placement of the protecting balls on the curves: CGAL's sizes
+  // and spacing computed apart and inserted at once (mesh_cgal.cpp), or CGAL's
+  // own insertion one ball at a time (5 times slower; kept to compare).
+  // CGAL's repair of the balls runs after either.
+  bool cgal_ball_placement = false;
+  // For tests: run CGAL's repair on our placement even when it holds CGAL's
+  // rules, and say (-v) how many balls it changed.
+  bool verify_ball_placement = false;
   // Grading inside strata: the cell size at a point is the facet size of the
   // nearest input surface plus grade times the distance to it, up to the
   // stratum's cell size. 0: one size per stratum (the paper's method).

@@ -13,6 +13,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/refine_mesh_3.h>
+#include <CGAL/Delaunay_triangulation_3.h>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
@@ -29,6 +30,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <thread>
 #include <type_traits>
 #include <unordered_map>
@@ -552,11 +554,563 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
 }
 
 template <class Tag>
+using TriangulationOf = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Tag>::type;
+template <class Tag>
+using C3t3Of = CGAL::Mesh_complex_3_in_triangulation_3<TriangulationOf<Tag>, Domain::Corner_index, Domain::Curve_index>;
+template <class Tag>
+using ProtectOf = CGAL::Mesh_3::Protect_edges_sizing_field<C3t3Of<Tag>, Domain, EdgeSize>;
+template <class Tag>
+using VertexSetOf =
+    boost::unordered_set<typename C3t3Of<Tag>::Vertex_handle, CGAL::Hash_handles_with_or_without_timestamps>;
+
+// CGAL keeps refine_balls and its set of vertices to check private. The
+// explicit instantiation of a template may name private members ([temp.spec]
+// in C++17: access is not checked there), which these tags use to hand them
+// out. They exist in CGAL 5.5 (Debian 12's), which CMakeLists.txt requires.
+template <class Tag, typename Tag::type Member>
+struct ExposeMember {
+  friend typename Tag::type exposed(Tag) { return Member; }
+};
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnon-template-friend"
+template <class Protect>
+struct RefineBallsOf {
+  using type = void (Protect::*)();
+  friend type exposed(RefineBallsOf);
+};
+template <class Protect, class VertexSet>
+struct UncheckedVerticesOf {
+  using type = VertexSet Protect::*;
+  friend type exposed(UncheckedVerticesOf);
+};
+#pragma GCC diagnostic pop
+template struct ExposeMember<RefineBallsOf<ProtectOf<CGAL::Sequential_tag>>,
+                             &ProtectOf<CGAL::Sequential_tag>::refine_balls>;
+template struct ExposeMember<UncheckedVerticesOf<ProtectOf<CGAL::Sequential_tag>, VertexSetOf<CGAL::Sequential_tag>>,
+                             &ProtectOf<CGAL::Sequential_tag>::unchecked_vertices_>;
+#ifdef CGAL_LINKED_WITH_TBB
+template struct ExposeMember<RefineBallsOf<ProtectOf<CGAL::Parallel_tag>>, &ProtectOf<CGAL::Parallel_tag>::refine_balls>;
+template struct ExposeMember<UncheckedVerticesOf<ProtectOf<CGAL::Parallel_tag>, VertexSetOf<CGAL::Parallel_tag>>,
+                             &ProtectOf<CGAL::Parallel_tag>::unchecked_vertices_>;
+#endif
+
+// Where the placement cannot follow CGAL (the caller then runs CGAL's).
+struct PlacementFailed {};
+// Layouts at most; measured, the testdata and RING models settle in 2 to 11.
+constexpr int kPlacementRounds = 12;
+
+struct PlacedBall {
+  K::Point_3 center;
+  double weight;  // squared radius, before CGAL's weight_modifier
+  int dimension;  // 0 corner, 1 curve
+  Index index;
+  int corner = -1;  // the domain's corner index, for corners
+  bool special = false;
+};
+
+// The protecting balls of the feature curves, placed without CGAL's
+// triangulation. CGAL's Protect_edges_sizing_field inserts them one by one,
+// each with a locate, a nearest-power-vertex search and a conflict zone in
+// the regular triangulation, and where curves run closer than their size it
+// repairs them by removing and reinserting vertices: about 90 us a ball, on
+// one core while the others wait (0.39 s of the 2.2 s the faulted bench
+// model took on two threads, 4,229 balls). Here the balls are laid out
+// along each curve from a size field (the curve's edge size, CGAL's corner
+// sizes, caps where balls broke CGAL's rules, growing away from them), the
+// rules are checked on the whole layout with a grid, the breaking balls
+// cap the field where they stand, and the curves are laid out again until
+// nothing breaks. The rules are CGAL's: no inserted ball holds another
+// centre, balls that are not neighbours on a curve do not meet (a special
+// ball at the floor may), neighbours overlap enough. CGAL's refine_balls
+// runs on the result only if a rule still breaks after kPlacementRounds
+// (tests run it always and require that it change nothing).
+class BallPlacement {
+ public:
+  BallPlacement(const Domain& domain, const EdgeSize& size, double minimal_size)
+      : domain_(domain), size_(size), minimal_size_(minimal_size) {}
+
+  // Lays the balls out until CGAL's rules hold or max_rounds; the number
+  // of rounds, and whether CGAL's refine_balls would change nothing.
+  std::pair<int, bool> place(int max_rounds) {
+    find_corners();
+    find_curves();
+    int round = 1;
+    for (;; ++round) {
+      layout();
+      if (round == max_rounds || !constrain()) break;
+    }
+    return {round, settled()};
+  }
+
+  std::vector<PlacedBall> balls;
+  std::vector<std::tuple<std::size_t, std::size_t, Domain::Curve_index>> edges;  // neighbours along a curve
+
+ private:
+  struct Corner {
+    Domain::Corner_index id;
+    K::Point_3 point;
+    double size;  // the ball's radius before weight_modifier
+  };
+  struct Curve {
+    Domain::Curve_index id;
+    Index index;
+    K::Point_3 start;
+    int start_corner = -1, end_corner = -1;  // into corners_; -1: a loop's own first ball
+    bool loop = false;
+    double length = 0;
+    double size = 0;        // the edge size asked for
+    double first_size = 0;  // a loop's own first ball
+    std::vector<std::pair<double, double>> caps;  // (arc length from start, size at most there)
+  };
+
+  static double inserted_radius(double weight) { return std::sqrt(weight * CGAL::Mesh_3::internal::weight_modifier); }
+  double query_size(const K::Point_3& p, int dimension, Index index) const {
+    const double s = size_(p, dimension, index);
+    if (!(s > 0)) throw PlacementFailed();  // CGAL's own placement reports it
+    return s;
+  }
+  // A ball on a curve (slot: into curves_) or at a corner (slot: into corners_).
+  std::size_t add(const K::Point_3& p, double weight, int dimension, Index index, int slot, double arc) {
+    balls.push_back(PlacedBall{p, weight, dimension, index, dimension == 0 ? corners_[slot].id : -1});
+    ball_curve_.push_back(dimension == 0 ? -1 : slot);
+    ball_arc_.push_back(arc);
+    ball_corner_.push_back(dimension == 0 ? slot : -1);
+    return balls.size() - 1;
+  }
+
+  void find_corners() {
+    std::vector<std::pair<Domain::Corner_index, K::Point_3>> corners;
+    domain_.get_corners(std::back_inserter(corners));
+    // The nearest other corner bounds a corner's ball to a third of its distance (insert_corners).
+    using Dt = CGAL::Delaunay_triangulation_3<K>;
+    Dt dt;
+    for (const auto& c : corners) dt.insert(c.second);
+    for (const auto& [corner, p] : corners) {
+      double w = CGAL::square(query_size(p, 0, domain_.index_from_corner_index(corner)));
+      Dt::Vertex_handle v;
+      if (dt.number_of_vertices() >= 2 && dt.is_vertex(p, v)) {
+        std::vector<Dt::Vertex_handle> near;
+        dt.finite_adjacent_vertices(v, std::back_inserter(near));
+        for (auto u : near) w = std::min(w, CGAL::squared_distance(p, u->point()) / 9);
+      }
+      corner_at_.emplace(p, static_cast<int>(corners_.size()));
+      corners_.push_back(Corner{corner, p, std::sqrt(w)});
+    }
+  }
+
+  void find_curves() {
+    using Feature = std::tuple<Domain::Curve_index, std::pair<K::Point_3, Index>, std::pair<K::Point_3, Index>>;
+    std::vector<Feature> features;
+    domain_.get_curves(std::back_inserter(features));
+    std::set<Domain::Curve_index> seen;
+    for (const auto& [id, start, end] : features) {
+      if (!seen.insert(id).second) continue;
+      Curve c;
+      c.id = id;
+      c.index = domain_.index_from_curve_index(id);
+      c.start = start.first;
+      c.loop = domain_.is_loop(id);
+      c.length = domain_.curve_length(id);
+      c.size = query_size(start.first, 1, c.index);
+      const auto corner = [&](const K::Point_3& p) {
+        const auto it = corner_at_.find(p);
+        return it == corner_at_.end() ? -1 : it->second;
+      };
+      c.start_corner = corner(start.first);
+      c.end_corner = c.loop ? c.start_corner : corner(end.first);
+      if (!c.loop && (c.start_corner < 0 || c.end_corner < 0)) throw PlacementFailed();
+      if (c.loop && c.start_corner < 0) {
+        // As CGAL: a cycle's first ball at most a third of the distance to its middle.
+        const K::Point_3 middle = domain_.construct_point_on_curve(c.start, id, c.length / 2);
+        c.first_size = std::min(query_size(c.start, 1, start.second), std::sqrt(CGAL::squared_distance(c.start, middle)) / 3);
+      }
+      if (!(c.length > 0)) throw PlacementFailed();
+      curves_.push_back(std::move(c));
+    }
+  }
+
+  // The size asked for at an arc length: the curve's, or less near a cap
+  // or a smaller end ball, growing away from them at kGrowth per unit of
+  // length (so that neighbouring balls differ little in size).
+  static constexpr double kGrowth = 0.5;
+  double size_at(const Curve& c, double arc, double start_size, double end_size) const {
+    double s = std::min({c.size, start_size + kGrowth * arc, end_size + kGrowth * (c.length - arc)});
+    for (const auto& [at, size] : c.caps) {
+      double gap = std::abs(arc - at);
+      if (c.loop) gap = std::min(gap, c.length - gap);
+      s = std::min(s, size + kGrowth * gap);
+    }
+    return s;  // may be under the floor: such balls become special, at the floor
+  }
+
+  void layout() {
+    balls.clear();
+    edges.clear();
+    edge_arc_.clear();
+    ball_curve_.clear();
+    ball_arc_.clear();
+    ball_corner_.clear();
+    corner_ball_.assign(corners_.size(), 0);
+    for (std::size_t k = 0; k < corners_.size(); ++k)
+      corner_ball_[k] = add(corners_[k].point, CGAL::square(corners_[k].size), 0,
+                            domain_.index_from_corner_index(corners_[k].id), static_cast<int>(k), 0);
+    for (std::size_t ci = 0; ci < curves_.size(); ++ci) {
+      const Curve& c = curves_[ci];
+      const int curve = static_cast<int>(ci);
+      const std::size_t vp = c.start_corner >= 0 ? corner_ball_[c.start_corner]
+                                                 : add(c.start, CGAL::square(c.first_size), 1, c.index, curve, 0);
+      const std::size_t vq = c.loop ? vp : corner_ball_[c.end_corner];
+      sample(vp, vq, curve);
+    }
+    mark_special();
+  }
+
+  // The balls along a curve between its end balls. CGAL's rules, along it:
+  // neighbours overlap (the distance under the larger inserted radius plus
+  // 0.4 times the smaller: is_sampling_dense_enough), no inserted ball holds
+  // a neighbour's centre, and balls two apart do not meet. Centres kSpacing
+  // inserted radii apart satisfy all three where the size varies slowly:
+  // they are spread by the integral of 1 / spacing, the first and last just
+  // outside the end balls. The radii then shrink to fit the gaps they got.
+  static constexpr double kSpacing = 1.2;
+  static constexpr double kClear = 1.02;  // a centre this far outside a neighbour's inserted ball
+  void sample(std::size_t vp, std::size_t vq, int curve) {
+    const Curve& c = curves_[curve];
+    const double modifier = std::sqrt(CGAL::Mesh_3::internal::weight_modifier);
+    const double start_size = std::sqrt(balls[vp].weight), end_size = std::sqrt(balls[vq].weight);
+    const double rp = modifier * start_size, rq = modifier * end_size;
+    const double length = c.length;
+    const auto size_here = [&](double arc) { return size_at(c, arc, start_size, end_size); };
+    std::vector<double> at{0.0, length};
+    if (length >= rp + rq) {
+      const double first = kClear * rp, last = length - kClear * rq;
+      // The integral of 1 / spacing from first to last, in steps of a tenth of the spacing.
+      const auto spacing = [&](double arc) { return kSpacing * modifier * std::max(size_here(arc), minimal_size_); };
+      std::vector<std::pair<double, double>> table{{first, 0.0}};
+      double arc = first, integral = 0, g = spacing(first);
+      while (arc < last) {
+        const double next = std::min(last, arc + 0.1 * g);
+        const double gn = spacing(next);
+        integral += (next - arc) * (1 / g + 1 / gn) / 2;
+        arc = next;
+        g = gn;
+        table.emplace_back(arc, integral);
+      }
+      // As many gaps as the integral says, more while a gap is too wide for the radii at its ends.
+      for (int gaps = std::max(0, static_cast<int>(std::lround(integral)));; ++gaps) {
+        at.assign({0.0});
+        if (gaps == 0) {
+          at.push_back((first + last) / 2);
+        } else {
+          at.push_back(first);
+          std::size_t t = 1;
+          for (int k = 1; k < gaps; ++k) {
+            const double target = integral * k / gaps;
+            while (t + 1 < table.size() && table[t].second < target) ++t;
+            const auto& [a0, f0] = table[t - 1];
+            const auto& [a1, f1] = table[t];
+            at.push_back(f1 > f0 ? a0 + (a1 - a0) * (target - f0) / (f1 - f0) : a1);
+          }
+          at.push_back(last);
+        }
+        at.push_back(length);
+        if (dense(at, rp, rq, modifier, size_here) || gaps >= static_cast<int>(table.size())) break;
+      }
+    }
+    // A cycle needs two balls of its own at least (as in CGAL).
+    if (vp == vq && at.size() < 4) at = {0.0, length / 3, 2 * length / 3, length};
+    std::size_t prev = vp;
+    for (std::size_t i = 1; i + 1 < at.size(); ++i) {
+      const double size = fitted_size(at, i, modifier, size_here);
+      const std::size_t v = add(point_at(c, at[i]), size * size, 1, c.index, curve, at[i]);
+      edges.emplace_back(prev, v, c.id);
+      edge_arc_.push_back(at[i] - at[i - 1]);
+      prev = v;
+    }
+    if (prev != vq) {
+      edges.emplace_back(prev, vq, c.id);
+      edge_arc_.push_back(at[at.size() - 1] - at[at.size() - 2]);
+    }
+  }
+
+  // The size of the ball at at[i]: the one asked for, or less so that its
+  // inserted ball clears its neighbours' centres.
+  template <class Size>
+  static double fitted_size(const std::vector<double>& at, std::size_t i, double modifier, const Size& size_here) {
+    const double fit = std::min(at[i] - at[i - 1], at[i + 1] - at[i]) / (kClear * modifier);
+    return std::min(size_here(at[i]), fit);
+  }
+  // Whether neighbours along the arcs overlap as is_sampling_dense_enough asks (end radii rp, rq).
+  template <class Size>
+  bool dense(const std::vector<double>& at, double rp, double rq, double modifier, const Size& size_here) const {
+    std::vector<double> radius(at.size());
+    radius.front() = rp;
+    radius.back() = rq;
+    for (std::size_t i = 1; i + 1 < at.size(); ++i)
+      radius[i] = modifier * std::max(fitted_size(at, i, modifier, size_here), minimal_size_);
+    for (std::size_t i = 0; i + 1 < at.size(); ++i) {
+      const double big = std::max(radius[i], radius[i + 1]), small = std::min(radius[i], radius[i + 1]);
+      if (!(at[i + 1] - at[i] < big + CGAL::Mesh_3::internal::min_intersection_factor * small)) return false;
+    }
+    return true;
+  }
+
+  K::Point_3 point_at(const Curve& c, double arc) const {
+    return domain_.construct_point_on_curve(c.start, c.id, std::clamp(arc, 0.0, c.length));
+  }
+
+  // Pairs of balls closer than twice the larger radius (every pair the
+  // rules below can concern), each once. Balls are binned by size (classes
+  // a factor 2 apart), each class in a grid of cells twice its largest
+  // radius; a ball looks for the larger ones in the 27 cells around it in
+  // each class not below its own (one grid for all took seconds on RING A2,
+  // where balls at the floor sit among balls 16 times larger).
+  template <class Visit>
+  void for_near_pairs(Visit&& visit) const {
+    if (balls.empty()) return;
+    double smallest = std::numeric_limits<double>::infinity();
+    for (const PlacedBall& b : balls) smallest = std::min(smallest, std::sqrt(b.weight));
+    if (!(smallest > 0)) throw PlacementFailed();
+    std::vector<int> size_class(balls.size());
+    int classes = 0;
+    for (std::size_t b = 0; b < balls.size(); ++b) {
+      size_class[b] = static_cast<int>(std::floor(std::log2(std::sqrt(balls[b].weight) / smallest)));
+      classes = std::max(classes, size_class[b] + 1);
+    }
+    using Key = std::array<std::int64_t, 3>;
+    std::vector<double> cell(classes, 0);
+    for (std::size_t b = 0; b < balls.size(); ++b)
+      cell[size_class[b]] = std::max(cell[size_class[b]], 2 * std::sqrt(balls[b].weight));
+    const auto key = [&cell](const K::Point_3& p, int c) {
+      return Key{static_cast<std::int64_t>(std::floor(p.x() / cell[c])),
+                 static_cast<std::int64_t>(std::floor(p.y() / cell[c])),
+                 static_cast<std::int64_t>(std::floor(p.z() / cell[c]))};
+    };
+    std::vector<std::map<Key, std::vector<std::size_t>>> grid(classes);
+    for (std::size_t b = 0; b < balls.size(); ++b) grid[size_class[b]][key(balls[b].center, size_class[b])].push_back(b);
+    for (std::size_t a = 0; a < balls.size(); ++a)
+      for (int c = size_class[a]; c < classes; ++c) {
+        if (grid[c].empty()) continue;
+        const Key k = key(balls[a].center, c);
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+          for (std::int64_t dy = -1; dy <= 1; ++dy)
+            for (std::int64_t dz = -1; dz <= 1; ++dz) {
+              const auto it = grid[c].find(Key{k[0] + dx, k[1] + dy, k[2] + dz});
+              if (it == grid[c].end()) continue;
+              for (std::size_t b : it->second)
+                if (c > size_class[a] || b > a)
+                  visit(std::min(a, b), std::max(a, b), CGAL::squared_distance(balls[a].center, balls[b].center));
+            }
+      }
+  }
+
+  // CGAL's rules for protecting balls, on this layout: no inserted ball
+  // contains another centre (smart_insert_point shrinks the balls to their
+  // nearest centre), and two balls that are not neighbours on a curve do not
+  // intersect (refine_balls shrinks both to their distance / 2.1; it tests
+  // the pairs joined by an edge of the regular triangulation, a subset of
+  // these). A ball that breaks one gets that size as a cap where it stands,
+  // for the next layout. Balls at the floor are CGAL's "special" balls,
+  // which may intersect. False when no cap was added.
+  bool constrain() {
+    std::set<std::pair<std::size_t, std::size_t>> along;
+    for (const auto& [a, b, curve] : edges) along.emplace(std::min(a, b), std::max(a, b));
+    std::vector<double> cap(balls.size(), std::numeric_limits<double>::infinity());
+    for_near_pairs([&](std::size_t a, std::size_t b, double d2) {
+      // The inserted balls (radius times 0.9, CGAL's weight_modifier) hold no other centre.
+      const double d = std::sqrt(d2);
+      cap[a] = std::min(cap[a], d / std::sqrt(CGAL::Mesh_3::internal::weight_modifier));
+      cap[b] = std::min(cap[b], d / std::sqrt(CGAL::Mesh_3::internal::weight_modifier));
+      if (along.count({a, b}) || (balls[a].special && balls[b].special)) return;
+      const double ra = inserted_radius(balls[a].weight), rb = inserted_radius(balls[b].weight);
+      if (d >= ra + rb) return;
+      const double repair = d / CGAL::Mesh_3::internal::distance_divisor;
+      cap[a] = std::min(cap[a], std::min(repair, ra));
+      cap[b] = std::min(cap[b], std::min(repair, rb));
+    });
+    bool added = false;
+    for (std::size_t x = 0; x < balls.size(); ++x) {
+      const double size = cap[x];
+      if (balls[x].special || !(size * size < balls[x].weight * 0.998)) continue;
+      if (ball_corner_[x] >= 0) {
+        corners_[ball_corner_[x]].size = size;
+      } else {
+        Curve& c = curves_[ball_curve_[x]];
+        if (ball_arc_[x] == 0 && c.start_corner < 0)  // a loop's own first ball
+          c.first_size = size;
+        else
+          c.caps.emplace_back(ball_arc_[x], size);
+      }
+      added = true;
+    }
+    for (Curve& c : curves_) prune_caps(c);
+    return added;
+  }
+
+  // Drops the caps that another one already implies (its size plus the
+  // growth over their distance is no larger): size_at's minimum then runs
+  // over the few that shape the field.
+  static void prune_caps(Curve& c) {
+    auto& caps = c.caps;
+    std::sort(caps.begin(), caps.end());
+    const std::size_t n = caps.size();
+    std::vector<double> from_left(n), from_right(n);
+    double env = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {  // the field of the caps before i, at i
+      if (i > 0) env = std::min(env, caps[i - 1].second) + kGrowth * (caps[i].first - caps[i - 1].first);
+      from_left[i] = env;
+    }
+    env = std::numeric_limits<double>::infinity();
+    for (std::size_t i = n; i-- > 0;) {
+      if (i + 1 < n) env = std::min(env, caps[i + 1].second) + kGrowth * (caps[i + 1].first - caps[i].first);
+      from_right[i] = env;
+    }
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (caps[i].second < from_left[i] && caps[i].second <= from_right[i]) caps[kept++] = caps[i];  // one of equals
+    caps.resize(kept);
+  }
+
+  // Whether CGAL's refine_balls would leave this layout as it is: no two
+  // intersecting balls that are not neighbours on a curve (unless both are
+  // special), and neighbours on a curve close enough (is_sampling_dense_enough,
+  // without its test of the curve's own path).
+  bool settled() const {
+    std::set<std::pair<std::size_t, std::size_t>> along;
+    for (const auto& [a, b, curve] : edges) along.emplace(std::min(a, b), std::max(a, b));
+    bool ok = true;
+    for_near_pairs([&](std::size_t a, std::size_t b, double d2) {
+      if (along.count({a, b}) || (balls[a].special && balls[b].special)) return;
+      if (d2 < CGAL::square(inserted_radius(balls[a].weight) + inserted_radius(balls[b].weight))) ok = false;
+    });
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      const auto& [a, b, curve] = edges[e];
+      double ra = inserted_radius(balls[a].weight), rb = inserted_radius(balls[b].weight);
+      if (edge_arc_[e] > ra + rb) ok = false;  // CGAL would then test the curve's path
+      if (ra < rb) std::swap(ra, rb);
+      const double d = std::sqrt(CGAL::squared_distance(balls[a].center, balls[b].center));
+      if (!(d < CGAL::Mesh_3::internal::min_intersection_factor * rb + ra)) ok = false;
+    }
+    return ok;
+  }
+
+  // Balls under the floor become CGAL's special balls at the floor.
+  void mark_special() {
+    const double minimal_weight = minimal_size_ * minimal_size_;
+    for (PlacedBall& ball : balls)
+      if (ball.weight < minimal_weight) {
+        ball.weight = minimal_weight;
+        ball.special = true;
+      }
+  }
+
+  const Domain& domain_;
+  EdgeSize size_;
+  double minimal_size_;
+  std::vector<Corner> corners_;
+  std::map<K::Point_3, int> corner_at_;
+  std::vector<Curve> curves_;
+  std::vector<std::size_t> corner_ball_;
+  std::vector<int> ball_curve_, ball_corner_;
+  std::vector<double> ball_arc_;
+  std::vector<double> edge_arc_;  // arc length of each of edges
+};
+
+// What protect_placed did, for -v.
+struct PlacementReport {
+  bool placed = false;  // false: a ball would be hidden, or a curve ends at no corner; nothing inserted
+  int rounds = 0;
+  std::size_t balls = 0, special = 0;
+  bool repaired = false;  // CGAL's refine_balls had to run (and may have changed balls)
+  // With verify: balls CGAL's refine_balls, run on a settled layout anyway,
+  // added, removed or resized (0 when the layout holds CGAL's rules).
+  std::optional<std::size_t> changed_by_cgal;
+};
+
+// Inserts the placed balls into an empty complex, as CGAL's insert_point
+// does (weight times weight_modifier; dimension, index, corner, special
+// mark; the edges between neighbours along a curve), each located from the
+// previous one's cell, and runs CGAL's refine_balls unless the layout
+// already satisfies its rules.
+template <class Tag>
+PlacementReport protect_placed(C3t3Of<Tag>& c3t3, const Domain& domain, const EdgeSize& size, double minimal_size,
+                               std::size_t max_vertices, CGAL::Mesh_error_code* error, std::atomic<bool>* stop,
+                               bool verify) {
+  using C3t3 = C3t3Of<Tag>;
+  using Tr = typename C3t3::Triangulation;
+  using Vertex_handle = typename C3t3::Vertex_handle;
+  PlacementReport report;
+  BallPlacement placement(domain, size, minimal_size);
+  std::pair<int, bool> outcome;
+  try {
+    outcome = placement.place(kPlacementRounds);
+  } catch (const PlacementFailed&) {
+    return report;
+  }
+  report.rounds = outcome.first;
+  report.balls = placement.balls.size();
+  for (const PlacedBall& ball : placement.balls) report.special += ball.special;
+  if (max_vertices != 0 && placement.balls.size() >= max_vertices) {
+    *error = CGAL::CGAL_MESH_3_MAXIMAL_NUMBER_OF_VERTICES_REACHED;
+    report.placed = true;
+    return report;
+  }
+  Tr& tr = c3t3.triangulation();
+  const auto cwp = tr.geom_traits().construct_weighted_point_3_object();
+  std::vector<Vertex_handle> vertex(placement.balls.size());
+  typename Tr::Cell_handle hint;
+  for (std::size_t b = 0; b < placement.balls.size(); ++b) {
+    const PlacedBall& ball = placement.balls[b];
+    const auto wp = cwp(ball.center, ball.weight * CGAL::Mesh_3::internal::weight_modifier);
+    typename Tr::Locate_type lt;
+    int li, lj;
+    const auto cell = tr.locate(wp, lt, li, lj, hint);
+    const std::size_t before = tr.number_of_vertices();
+    const Vertex_handle v = tr.insert(wp, lt, cell, li, lj);
+    if (v == Vertex_handle() || tr.number_of_vertices() != before + 1) {  // hidden, or on another centre
+      c3t3.clear();
+      return report;
+    }
+    c3t3.set_dimension(v, ball.dimension);
+    c3t3.set_index(v, ball.index);
+    if (ball.corner >= 0) c3t3.add_to_complex(v, ball.corner);
+    if (ball.special) v->set_special();  // after add_to_complex, which sets the dimension (as CGAL)
+    vertex[b] = v;
+    hint = v->cell();
+  }
+  for (const auto& [a, b, curve] : placement.edges)
+    if (!c3t3.is_in_complex(vertex[a], vertex[b])) c3t3.add_to_complex(vertex[a], vertex[b], curve);
+  report.placed = true;
+  if (outcome.second && !verify) return report;
+
+  const auto balls_now = [&tr] {
+    std::vector<std::pair<K::Point_3, double>> now;
+    for (auto v : tr.finite_vertex_handles()) now.emplace_back(tr.point(v).point(), tr.point(v).weight());
+    std::sort(now.begin(), now.end());
+    return now;
+  };
+  const auto before = verify ? balls_now() : std::vector<std::pair<K::Point_3, double>>();
+  using Protect = ProtectOf<Tag>;
+  Protect protect(c3t3, domain, size, minimal_size, max_vertices, error, stop);
+  auto& unchecked = protect.*exposed(UncheckedVerticesOf<Protect, VertexSetOf<Tag>>{});
+  unchecked.insert(vertex.begin(), vertex.end());  // as after CGAL's own placement: every ball
+  if (!protect.forced_stop()) (protect.*exposed(RefineBallsOf<Protect>{}))();
+  report.repaired = !outcome.second;
+  if (verify) {
+    const auto after = balls_now();
+    std::vector<std::pair<K::Point_3, double>> differ;
+    std::set_symmetric_difference(before.begin(), before.end(), after.begin(), after.end(), std::back_inserter(differ));
+    report.changed_by_cgal = differ.size();
+  }
+  return report;
+}
+
+template <class Tag>
 void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes, const Grading& grading,
                const std::vector<std::size_t>& patch_of_cgal, const Point& offset,
                const std::function<void()>& install_locator, MeshResult& result) {
-  using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Tag>::type;
-  using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr, Domain::Corner_index, Domain::Curve_index>;
+  using Tr = TriangulationOf<Tag>;
+  using C3t3 = C3t3Of<Tag>;
   using Criteria = CGAL::Mesh_criteria_3<Tr>;
   const MeshOptions& options = run.options;
 
@@ -573,10 +1127,29 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   // minimal_size make_mesh_3 does not pass in 5.5), so that it terminates.
   auto start = Clock::now();
   report(run.progress, "protection", 0.0, std::to_string(result.feature_curves) + " curves");
-  {
-    CGAL::Mesh_3::Protect_edges_sizing_field<C3t3, Domain, EdgeSize> protect(
-        c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices, &error, &run.stop);
+  PlacementReport placement;
+  if (!options.cgal_ball_placement)
+    placement = protect_placed<Tag>(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices,
+                                    &error, &run.stop, options.verify_ball_placement);
+  if (!placement.placed) {
+    ProtectOf<Tag> protect(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices, &error,
+                           &run.stop);
     protect(true);
+  }
+  if (run.note) {
+    if (!placement.placed)
+      run.note(std::string("protection: balls placed by CGAL, one by one") +
+               (options.cgal_ball_placement ? "" : " (ours left a ball hidden or a curve without its corner)"));
+    else
+      run.note("protection: " + std::to_string(placement.balls) + " balls placed in " +
+               std::to_string(placement.rounds) + " rounds, " + std::to_string(placement.special) +
+               " of them at the floor " + format_number(run.plan.edge_min_size) +
+               (placement.repaired ? "; CGAL's check repaired them to " +
+                                         std::to_string(c3t3.triangulation().number_of_vertices())
+                : placement.changed_by_cgal
+                    ? "; CGAL's rules hold: its check, run to verify, changed " +
+                          std::to_string(*placement.changed_by_cgal) + " balls"
+                    : "; CGAL's rules hold, its check skipped"));
   }
   install_locator();
   check_guards(run, error, "protection");
