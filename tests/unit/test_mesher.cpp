@@ -958,3 +958,28 @@ TEST(MesherProtection, OurBallsHoldCgalsRulesAndMeshLikeCgals) {
     check_mesh(complex, theirs.mesh, label + ", CGAL's placement", largest_facet_distance(theirs));
   }
 }
+
+// The same judge on the real models (../shared/data; skipped where absent):
+// RING A1 and A2 at their default sizes, A2 with its curves 35 apart and
+// over a thousand balls at the floor.
+TEST(MesherProtection, OurBallsHoldCgalsRulesOnRingModels) {
+  bool any = false;
+  for (const char* model : {"ringmesh_modelA1/modelA1.ml", "ringmesh_modelA2/modelA2.ml"}) {
+    const std::string path = std::string(GEOTET_SHARED_DATA) + "/" + model;
+    if (!exists(path)) continue;
+    any = true;
+    const SurfaceComplex complex = read_models({path});
+    MeshOptions o;
+    o.threads = 1;
+    o.improve = false;
+    o.verify_ball_placement = true;
+    std::string placement;
+    mesh_complex(complex, o, {}, {}, [&](const std::string& m) {
+      if (m.rfind("protection: ", 0) == 0) placement = m;
+    });
+    std::cout << "[ mesh     ] " << model << ": " << placement << "\n";
+    EXPECT_NE(placement.find("CGAL's rules hold: its check, run to verify, changed 0 balls"), std::string::npos)
+        << model << ": " << placement;
+  }
+  if (!any) GTEST_SKIP() << "the RING models are absent";
+}
