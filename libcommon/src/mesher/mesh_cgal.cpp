@@ -566,7 +566,10 @@ using VertexSetOf =
 // CGAL keeps refine_balls and its set of vertices to check private. The
 // explicit instantiation of a template may name private members ([temp.spec]
 // in C++17: access is not checked there), which these tags use to hand them
-// out. They exist in CGAL 5.5 (Debian 12's), which CMakeLists.txt requires.
+// out. They are CGAL 5.5's (Debian 12's); with another CGAL, geo-mesh uses
+// CGAL's own placement of the balls.
+#if CGAL_VERSION_NR >= 1050500000 && CGAL_VERSION_NR < 1050600000
+#define GEOTET_OWN_BALL_PLACEMENT 1
 template <class Tag, typename Tag::type Member>
 struct ExposeMember {
   friend typename Tag::type exposed(Tag) { return Member; }
@@ -593,6 +596,7 @@ template struct ExposeMember<RefineBallsOf<ProtectOf<CGAL::Parallel_tag>>, &Prot
 template struct ExposeMember<UncheckedVerticesOf<ProtectOf<CGAL::Parallel_tag>, VertexSetOf<CGAL::Parallel_tag>>,
                              &ProtectOf<CGAL::Parallel_tag>::unchecked_vertices_>;
 #endif
+#endif  // CGAL 5.5
 
 // Where the placement cannot follow CGAL (the caller then runs CGAL's).
 struct PlacementFailed {};
@@ -913,20 +917,17 @@ class BallPlacement {
   // for the next layout. Balls at the floor are CGAL's "special" balls,
   // which may intersect. False when no cap was added.
   bool constrain() {
-    std::set<std::pair<std::size_t, std::size_t>> along;
-    for (const auto& [a, b, curve] : edges) along.emplace(std::min(a, b), std::max(a, b));
+    const auto along = neighbour_pairs();
     std::vector<double> cap(balls.size(), std::numeric_limits<double>::infinity());
     for_near_pairs([&](std::size_t a, std::size_t b, double d2) {
       // The inserted balls (radius times 0.9, CGAL's weight_modifier) hold no other centre.
       const double d = std::sqrt(d2);
       cap[a] = std::min(cap[a], d / std::sqrt(CGAL::Mesh_3::internal::weight_modifier));
       cap[b] = std::min(cap[b], d / std::sqrt(CGAL::Mesh_3::internal::weight_modifier));
-      if (along.count({a, b}) || (balls[a].special && balls[b].special)) return;
-      const double ra = inserted_radius(balls[a].weight), rb = inserted_radius(balls[b].weight);
-      if (d >= ra + rb) return;
+      if (!meet_apart(along, a, b, d2)) return;
       const double repair = d / CGAL::Mesh_3::internal::distance_divisor;
-      cap[a] = std::min(cap[a], std::min(repair, ra));
-      cap[b] = std::min(cap[b], std::min(repair, rb));
+      cap[a] = std::min(cap[a], std::min(repair, inserted_radius(balls[a].weight)));
+      cap[b] = std::min(cap[b], std::min(repair, inserted_radius(balls[b].weight)));
     });
     bool added = false;
     for (std::size_t x = 0; x < balls.size(); ++x) {
@@ -976,12 +977,10 @@ class BallPlacement {
   // special), and neighbours on a curve close enough (is_sampling_dense_enough,
   // without its test of the curve's own path).
   bool settled() const {
-    std::set<std::pair<std::size_t, std::size_t>> along;
-    for (const auto& [a, b, curve] : edges) along.emplace(std::min(a, b), std::max(a, b));
+    const auto along = neighbour_pairs();
     bool ok = true;
     for_near_pairs([&](std::size_t a, std::size_t b, double d2) {
-      if (along.count({a, b}) || (balls[a].special && balls[b].special)) return;
-      if (d2 < CGAL::square(inserted_radius(balls[a].weight) + inserted_radius(balls[b].weight))) ok = false;
+      if (meet_apart(along, a, b, d2)) ok = false;
     });
     for (std::size_t e = 0; e < edges.size(); ++e) {
       const auto& [a, b, curve] = edges[e];
@@ -992,6 +991,23 @@ class BallPlacement {
       if (!(d < CGAL::Mesh_3::internal::min_intersection_factor * rb + ra)) ok = false;
     }
     return ok;
+  }
+
+  // The neighbours along the curves, as sorted (smaller, larger) pairs.
+  std::vector<std::pair<std::size_t, std::size_t>> neighbour_pairs() const {
+    std::vector<std::pair<std::size_t, std::size_t>> along;
+    along.reserve(edges.size());
+    for (const auto& [a, b, curve] : edges) along.emplace_back(std::min(a, b), std::max(a, b));
+    std::sort(along.begin(), along.end());
+    return along;
+  }
+  // CGAL's rule that balls a < b, d2 apart squared, break: they meet without
+  // being neighbours on a curve, and are not both special.
+  bool meet_apart(const std::vector<std::pair<std::size_t, std::size_t>>& along, std::size_t a, std::size_t b,
+                  double d2) const {
+    if (balls[a].special && balls[b].special) return false;
+    if (!(d2 < CGAL::square(inserted_radius(balls[a].weight) + inserted_radius(balls[b].weight)))) return false;
+    return !std::binary_search(along.begin(), along.end(), std::make_pair(a, b));
   }
 
   // Balls under the floor become CGAL's special balls at the floor.
@@ -1036,10 +1052,14 @@ template <class Tag>
 PlacementReport protect_placed(C3t3Of<Tag>& c3t3, const Domain& domain, const EdgeSize& size, double minimal_size,
                                std::size_t max_vertices, CGAL::Mesh_error_code* error, std::atomic<bool>* stop,
                                bool verify) {
+  PlacementReport report;
+#ifndef GEOTET_OWN_BALL_PLACEMENT
+  (void)c3t3, (void)domain, (void)size, (void)minimal_size, (void)max_vertices, (void)error, (void)stop, (void)verify;
+  return report;
+#else
   using C3t3 = C3t3Of<Tag>;
   using Tr = typename C3t3::Triangulation;
   using Vertex_handle = typename C3t3::Vertex_handle;
-  PlacementReport report;
   BallPlacement placement(domain, size, minimal_size);
   std::pair<int, bool> outcome;
   try {
@@ -1103,6 +1123,7 @@ PlacementReport protect_placed(C3t3Of<Tag>& c3t3, const Domain& domain, const Ed
     report.changed_by_cgal = differ.size();
   }
   return report;
+#endif
 }
 
 template <class Tag>
@@ -1139,7 +1160,7 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   if (run.note) {
     if (!placement.placed)
       run.note(std::string("protection: balls placed by CGAL, one by one") +
-               (options.cgal_ball_placement ? "" : " (ours left a ball hidden or a curve without its corner)"));
+               (options.cgal_ball_placement ? "" : " (ours left a ball hidden or a curve without its corner, or this CGAL is not 5.5)"));
     else
       run.note("protection: " + std::to_string(placement.balls) + " balls placed in " +
                std::to_string(placement.rounds) + " rounds, " + std::to_string(placement.special) +
