@@ -19,6 +19,14 @@ add_library(geotet_common STATIC
   src/flac3d.cpp
   src/vtu.cpp
   src/quality.cpp
+  src/conform/conform.cpp
+  src/conform/cells.cpp
+  src/conform/conform_report.cpp
+  src/conform/clean.cpp
+  src/conform/extend.cpp
+  src/conform/intersect_cgal.cpp
+  src/conform/trim.cpp
+  src/conform/walls_cgal.cpp
   src/formats/gocad.cpp
   src/formats/off.cpp
   src/formats/obj.cpp

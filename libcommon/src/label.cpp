@@ -390,7 +390,10 @@ class Labeller {
       }
     }
     (void)outside_cell;
-    if (!any) throw Error("", "no seeds given and the input carries no regions; give --seed NAME=X,Y,Z or --seeds FILE");
+    if (!any && options_.auto_name) return false;  // every cell is named cell_N below
+    if (!any)
+      throw Error("", "no seeds given and the input carries no regions; give --seed NAME=X,Y,Z or --seeds FILE, or "
+                      "--auto-name to name every cell cell_N");
     subdomains = complex_.subdomains;
     return true;
   }

@@ -19,19 +19,16 @@
 #include "geotet/atomic_output.hpp"
 #include "geotet/error.hpp"
 #include "geotet/validate.hpp"
+#include "report_format.hpp"
 
 namespace geotet {
 
 namespace {
 
-std::string num(double x, int digits = 10) {
-  if (!std::isfinite(x)) return "null";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
-  return buffer;
-}
-
-std::string point_text(const Point& p) { return "(" + num(p[0]) + ", " + num(p[1]) + ", " + num(p[2]) + ")"; }
+using report_format::json_point;
+using report_format::json_string;
+using report_format::num;
+using report_format::point_text;
 
 std::string surface_name(const SurfaceComplex& c, std::uint32_t s) { return "'" + c.surfaces[s].name + "'"; }
 
@@ -121,29 +118,6 @@ std::string result_text(const CheckResult& r) {
 
 // JSON ----------------------------------------------------------------------
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (unsigned char ch : text) {
-    switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (ch < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", ch);
-          out += buffer;
-        } else {
-          out += static_cast<char>(ch);
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string json_point(const Point& p) { return "[" + num(p[0], 17) + ", " + num(p[1], 17) + ", " + num(p[2], 17) + "]"; }
 
 std::string json_names(const SurfaceComplex& c, const std::vector<std::uint32_t>& surfaces) {
   std::string text = "[";

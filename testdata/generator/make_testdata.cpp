@@ -86,6 +86,7 @@ struct Stratum {
 struct Model {
   std::string name;
   bool broken = false;
+  bool raw = false;  // surfaces as a modeller exports them: no subdomains, no volumes (geo-conform's input)
   std::vector<Stratum> strata;
   std::vector<SurfaceOut> surfaces;
 
@@ -914,6 +915,74 @@ Model translated(Model m, std::string name, const Point& offset) {
 }
 
 // ---------------------------------------------------------------------------
+// Raw models: surfaces as modellers export them, for geo-conform. Each sheet
+// is a regular grid of (u, v) lifted into 3D, two triangles a cell; no two
+// sheets share a vertex.
+
+// A grid sheet over [u0, u1] x [v0, v1] with nu x nv cells, as one part of `s`.
+void grid_sheet(SurfaceOut& s, const std::function<Point(double, double)>& lift, double u0, double u1, double v0,
+                double v1, int nu, int nv) {
+  s.parts.push_back(PartOut{});
+  auto at = [&](int i, int j) { return lift(u0 + (u1 - u0) * i / nu, v0 + (v1 - v0) * j / nv); };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      s.parts.back().tris.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      s.parts.back().tris.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+}
+
+// raw_faulted: two dipping horizons offset 6 and 5 m across a vertical fault
+// at x = 50. Defects: the fault stops 3 m below the top and runs 4 m past the
+// south and north walls; the horizons stop 3 m short of the north wall (h2's
+// east piece 2 m short of the east wall) and overshoot the fault by 0.5 to
+// 0.9 m; h1 has a triangle with a repeated vertex, h2 a duplicated triangle.
+Model raw_faulted() {
+  Model m;
+  m.name = "raw_faulted";
+  m.raw = true;
+  SurfaceOut fault = make_surface("fault", SurfaceKind::fault, {});
+  grid_sheet(fault, [](double y, double z) { return Point{50, y, z}; }, -4, 84, 0, 57, 11, 6);
+  SurfaceOut h1 = make_surface("h1", SurfaceKind::horizon, {});
+  grid_sheet(h1, [](double x, double y) { return Point{x, y, 20 + 0.05 * x}; }, 0, 50.5, 0, 77, 6, 8);
+  grid_sheet(h1, [](double x, double y) { return Point{x, y, 26 + 0.05 * x}; }, 49.1, 100, 0, 77, 6, 8);
+  const Tri edge = h1.parts[0].tris[0];
+  h1.parts[0].tris.push_back({edge[0], edge[0], edge[1]});  // a repeated vertex
+  SurfaceOut h2 = make_surface("h2", SurfaceKind::horizon, {});
+  grid_sheet(h2, [](double x, double y) { return Point{x, y, 40 - 0.03 * y}; }, 0, 50.7, 0, 77, 6, 8);
+  grid_sheet(h2, [](double x, double y) { return Point{x, y, 45 - 0.03 * y}; }, 49.4, 98, 0, 77, 6, 8);
+  h2.parts[1].tris.push_back(h2.parts[1].tris[5]);  // a duplicated triangle
+  m.surfaces = {fault, h1, h2};
+  m.strata = {{1, "lower", {{20, 40, 10}, {80, 40, 10}}, 0},
+              {2, "middle", {{20, 40, 30}, {80, 40, 36}}, 0},
+              {3, "upper", {{20, 40, 50}, {80, 40, 55}}, 0}};
+  return m;
+}
+
+// raw_faults: a fault network and nothing else. f1 (x = 40 + 0.1 z) stops
+// 3 m below the top and runs past the south and north walls; f2 (y = 30 +
+// 0.2 x) crosses it and runs past every wall; f3 (x = 70 + 0.05 y) stops
+// about 2 m short of f2 and runs past the north wall. With the box they cut
+// it into five fault blocks.
+Model raw_faults() {
+  Model m;
+  m.name = "raw_faults";
+  m.raw = true;
+  SurfaceOut f1 = make_surface("f1", SurfaceKind::fault, {});
+  grid_sheet(f1, [](double y, double z) { return Point{40 + 0.1 * z, y, z}; }, -3, 83, 0, 57, 10, 7);
+  SurfaceOut f2 = make_surface("f2", SurfaceKind::fault, {});
+  grid_sheet(f2, [](double x, double z) { return Point{x, 30 + 0.2 * x, z}; }, -2, 102, -2, 62, 12, 7);
+  SurfaceOut f3 = make_surface("f3", SurfaceKind::fault, {});
+  grid_sheet(f3, [](double y, double z) { return Point{70 + 0.05 * y, y, z}; }, 46.5, 83, 0, 60, 5, 7);
+  m.surfaces = {f1, f2, f3};
+  m.strata = {{1, "south_west", {{20, 10, 30}}, 0},
+              {2, "north_west", {{20, 60, 30}}, 0},
+              {3, "south_east", {{80, 10, 30}}, 0},
+              {4, "north_middle", {{55, 70, 30}}, 0},
+              {5, "north_east", {{90, 70, 30}}, 0}};
+  return m;
+}
+
+// ---------------------------------------------------------------------------
 // Output.
 
 std::string format_number(double v) {
@@ -940,7 +1009,7 @@ void write_model(const Model& m, const std::filesystem::path& dir) {
   check_parts(m);
   geotet::SurfaceComplex complex;
   geotet::ComplexBuilder builder(complex);
-  for (const Stratum& st : m.strata) {
+  for (const Stratum& st : m.raw ? std::vector<Stratum>{} : m.strata) {
     geotet::Subdomain sd;
     sd.id = st.id;
     sd.name = st.name;
@@ -966,7 +1035,7 @@ void write_model(const Model& m, const std::filesystem::path& dir) {
       seeds += st.name + ' ' + format_number(p[0]) + ' ' + format_number(p[1]) + ' ' + format_number(p[2]) + '\n';
   write_file(dir / (m.name + ".seeds"), seeds);
 
-  if (!m.broken) {
+  if (!m.broken && !m.raw) {
     std::string volumes;
     for (const Stratum& st : m.strata) volumes += st.name + ' ' + format_number(st.volume) + '\n';
     write_file(dir / (m.name + ".volumes"), volumes);
@@ -1007,6 +1076,8 @@ int main(int argc, char** argv) {
     v = {};
     v.gap = true;
     write_model(layercake("broken_gap", v, h), dir);
+    write_model(raw_faulted(), dir);
+    write_model(raw_faults(), dir);
   } catch (const std::exception& e) {
     std::cerr << "geotet-make-testdata: " << e.what() << '\n';
     return 1;

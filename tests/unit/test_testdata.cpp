@@ -40,6 +40,8 @@ using P3 = K::Point_3;
 const std::vector<std::string> kValid{"layercake", "faulted", "lens", "hardcorner", "faulted_utm"};
 const std::vector<std::string> kBroken{"broken_crossing", "broken_tjunction", "broken_hole", "broken_selfintersect",
                                        "broken_gap"};
+// Surfaces as modellers export them (geo-conform's input): .gtc and .seeds only.
+const std::vector<std::string> kRaw{"raw_faulted", "raw_faults"};
 constexpr double kBoxVolume = 100.0 * 80.0 * 60.0;
 // faulted_utm is faulted with every point moved by this offset.
 const Point kUtmOffset{1612345.5, 7812345.25, 350};
@@ -294,7 +296,7 @@ TEST(TestdataGenerator, CommittedFilesAreUpToDateAndDeterministic) {
   }
   std::set<std::string> generated;
   for (const auto& entry : fs::directory_iterator(run1)) generated.insert(entry.path().filename().string());
-  EXPECT_EQ(generated.size(), 3 * kValid.size() + 2 * kBroken.size());
+  EXPECT_EQ(generated.size(), 3 * kValid.size() + 2 * kBroken.size() + 2 * kRaw.size());
   for (const std::string& name : generated) {
     const std::string fresh = slurp(run1 / name);
     EXPECT_EQ(fresh, slurp(run2 / name)) << name << " differs between two runs of the generator";

@@ -1,0 +1,1 @@
+geotet_add_tool(geo-conform main.cpp)
