@@ -530,23 +530,34 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
   // around each, and looks it up in the complex's map (0.25 s of 0.3 s here
   // at 250k tetrahedra). Each edge once, from its end with the smaller id,
   // neighbours in id order: the same order whatever the handles' addresses.
+  // Only edges between vertices of the tetrahedra: a curve can run through a
+  // pocket no cell of the complex fills (seen on Claudius, where a horizon
+  // meets a fault at a small angle), and its vertices would be isolated.
   std::vector<std::pair<Vertex_handle, typename C3t3::Curve_index>> along;
   std::vector<std::pair<std::uint32_t, int>> ends;
+  std::size_t edges_off_the_mesh = 0;
   for (auto v : c3t3.triangulation().finite_vertex_handles()) {
     if (v->in_dimension() > 1 || v->in_dimension() < 0) continue;
     along.clear();
     c3t3.adjacent_vertices_in_complex(v, std::back_inserter(along));
     if (along.empty()) continue;
-    const std::uint32_t here = id(v);
+    const std::uint32_t here = ids[v->time_stamp()];
     ends.clear();
-    for (const auto& [w, curve] : along)
-      if (const std::uint32_t there = id(w); here < there) ends.emplace_back(there, static_cast<int>(curve));
+    for (const auto& [w, curve] : along) {
+      const std::uint32_t there = ids[w->time_stamp()];
+      if (here == kUnset || there == kUnset)
+        edges_off_the_mesh += v->time_stamp() < w->time_stamp();  // each edge once
+      else if (here < there)
+        ends.emplace_back(there, static_cast<int>(curve));
+    }
     std::sort(ends.begin(), ends.end());
     for (const auto& [there, curve] : ends) {
       mesh.edges.push_back(Edge{here, there});
       mesh.edge_refs.push_back(curve);
     }
   }
+  if (edges_off_the_mesh > 0 && run.note)
+    run.note(std::to_string(edges_off_the_mesh) + " feature edges with an end on no tetrahedron left out");
   for (const Subdomain& s : run.complex.subdomains)
     if (!s.name.empty()) mesh.subdomain_names[s.id] = s.name;
   for (std::size_t s = 0; s < run.complex.surfaces.size(); ++s)
