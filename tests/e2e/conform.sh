@@ -57,6 +57,22 @@ run 0 bash -c "geo-conform --box $BOX -q < '$TESTDATA/raw_faults.gtc' > a.gtc"
 run 0 geo-conform "$TESTDATA/raw_faults.gtc" --box $BOX -q -o b.gtc
 cmp a.gtc b.gtc || fail "geo-conform is not deterministic"
 
+# The box as a closed surface: the same complex as --box; not a box: rejected.
+python3 - <<'PY'
+c = [(x, y, z) for z in (0, 60) for y in (0, 80) for x in (0, 100)]
+quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (1, 3, 7, 5), (3, 2, 6, 7), (2, 0, 4, 6)]
+with open("box.obj", "w") as f:
+    f.writelines("v %g %g %g\n" % p for p in c)
+    for a, b, d, e in quads:
+        f.write(f"f {a+1} {b+1} {d+1}\nf {a+1} {d+1} {e+1}\n")
+PY
+run 0 geo-conform "$TESTDATA/raw_faults.gtc" --box-surface box.obj -q -o from_surface.gtc
+cmp from_surface.gtc b.gtc || fail "--box-surface and --box give different complexes"
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 1\nf 1 2 3\n' > notabox.obj
+run 1 geo-conform "$TESTDATA/raw_faults.gtc" --box-surface notabox.obj -o bad.gtc
+expect_in err "notabox.obj"
+[ ! -e bad.gtc ] || fail "a rejected box wrote an output"
+
 # Bad input and options: a message naming the option, no output file.
 for bad in "--box 1,2,3" "--box 0,0,0,1,x,1" "--box 0,0,0,1,0,1" "--extend -1" "--trim nan" "--snap inf" \
            "--min-cell word" "--top nothing --box $BOX" "--format xml --box $BOX"; do

@@ -95,6 +95,26 @@ Box box_from_surface(const SurfaceComplex& surface, const std::string& label) {
   }
   for (int a = 0; a < 3; ++a)
     if (!(box.max[a] > box.min[a])) throw RejectedError(label, "the box surface is flat");
+  // Every triangle in a wall plane, and together they cover the six walls once.
+  double area = 0;
+  for (const Surface& s : surface.surfaces)
+    for (const Part& part : s.parts)
+      for (const Triangle& t : part.triangles) {
+        const Point &p = surface.vertices[t[0]], &q = surface.vertices[t[1]], &r = surface.vertices[t[2]];
+        bool in_wall = false;
+        for (int a = 0; a < 3; ++a)
+          for (double plane : {box.min[a], box.max[a]}) in_wall = in_wall || (p[a] == plane && q[a] == plane && r[a] == plane);
+        if (!in_wall)
+          throw RejectedError(label, "triangle " + format_point(p) + ", " + format_point(q) + ", " + format_point(r) +
+                                         " of surface '" + s.name + "' is in no wall of the box: geo-conform takes an "
+                                         "axis-aligned box only; give it with --box");
+        area += 0.5 * norm(area_normal(p, q, r));
+      }
+  const Point size = box.max - box.min;
+  const double walls = 2 * (size[0] * size[1] + size[1] * size[2] + size[2] * size[0]);
+  if (std::abs(area - walls) > 1e-9 * walls)
+    throw RejectedError(label, "the box surface's area is " + std::to_string(area) + ", its box's walls' " +
+                                   std::to_string(walls) + ": it does not cover the box's six walls once");
   return box;
 }
 
