@@ -78,9 +78,10 @@ std::size_t merge_small_cells(Work& work, double min_volume, std::vector<Surface
       if (change.cells_merged == 1) change.merge_where = work.vertices[complex.surfaces[choice.surface].parts[choice.part].triangles.front()[0]];
       ++merged;
     }
-    for (auto& [sheet, list] : remove) {
+    for (auto& entry : remove) {
+      std::vector<std::array<std::uint32_t, 3>>& list = entry.second;  // not a structured binding: a lambda uses it
       std::sort(list.begin(), list.end());
-      std::vector<Triangle>& triangles = work.sheets[sheet].triangles;
+      std::vector<Triangle>& triangles = work.sheets[entry.first].triangles;
       triangles.erase(std::remove_if(triangles.begin(), triangles.end(),
                                      [&](Triangle t) {
                                        std::sort(t.begin(), t.end());
