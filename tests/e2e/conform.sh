@@ -57,6 +57,34 @@ run 0 bash -c "geo-conform --box $BOX -q < '$TESTDATA/raw_faults.gtc' > a.gtc"
 run 0 geo-conform "$TESTDATA/raw_faults.gtc" --box $BOX -q -o b.gtc
 cmp a.gtc b.gtc || fail "geo-conform is not deterministic"
 
+# Each distance option changes what it says. --extend 0: f3 stays 2 m short
+# of f2, a free border left and reported; --trim 0 and --min-cell 0 still
+# give a valid complex; --snap welds two surfaces' vertices 0.05 m apart.
+run 0 geo-conform "$TESTDATA/raw_faults.gtc" --box $BOX --extend 0 --dry-run --format json
+python3 -c "import json; s={x['name']: x for x in json.load(open('out'))['surfaces']}; assert s['f3']['extend']['border_edges']==0; assert s['f3']['free_borders']['chains']>=1"
+for opt in "--trim 0" "--min-cell 0"; do
+  # shellcheck disable=SC2086
+  run 0 geo-conform "$TESTDATA/raw_faults.gtc" --box $BOX $opt -q -o opt.gtc
+  run 0 geo-validate opt.gtc
+  expect_in out "result: VALID"
+done
+printf 'g a\nv -5 -5 30\nv 105 -5 30\nv 105 85 30\nv -5 85 30\nv 40 40 30\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\ng b\nv 40 40 30.05\nv 60 40 45\nv 40 60 45\nf 6 7 8\n' > near.obj
+run 0 geo-conform near.obj --box $BOX --snap 0.1 --dry-run
+expect_in out "1 vertices welded"
+run 0 geo-conform near.obj --box $BOX --dry-run
+expect_not_in out "vertices welded"
+# --top: a tilted topography under the box's top; the top wall is gone.
+python3 - <<'PY'
+with open("topo.obj", "w") as f:
+    f.write("g topo\nv -5 -5 49.75\nv 105 -5 55.25\nv 105 85 55.25\nv -5 85 49.75\nf 1 2 3\nf 1 3 4\n")
+    f.write("g h\nv -5 -5 20\nv 105 -5 20\nv 105 85 20\nv -5 85 20\nf 5 6 7\nf 5 7 8\n")
+PY
+run 0 geo-conform topo.obj --box $BOX --top topo -o topo.gtc --report topo.txt
+expect_in topo.txt "surface 'top' (box): 0 -> 0 triangles"
+run 0 bash -c "set -o pipefail; geo-orient --up topo.gtc | geo-label --auto-name -o topo_labelled.gtc"
+expect_in err "volume 160000,"    # under h: 100 x 80 x 20
+expect_in err "volume 260000,"    # h to the topography: 100 x 80 x (52.5 - 20)
+
 # The box as a closed surface: the same complex as --box; not a box: rejected.
 python3 - <<'PY'
 c = [(x, y, z) for z in (0, 60) for y in (0, 80) for x in (0, 100)]

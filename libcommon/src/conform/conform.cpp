@@ -177,6 +177,7 @@ void measure_result(const Work& work, double needle_angle, ConformReport& report
   });
   for (auto& [key, curve] : crossings) report.crossings.push_back(curve);
   for (std::size_t s = 0; s < work.sheets.size(); ++s) {
+    if (free_edges[s].empty()) continue;  // most sheets: no array of every vertex for them
     SurfaceChanges& change = report.surfaces[s];
     DisjointSets chains(work.vertices.size());
     for (const auto& e : free_edges[s]) {
@@ -187,10 +188,9 @@ void measure_result(const Work& work, double needle_angle, ConformReport& report
     for (const auto& e : free_edges[s]) roots.push_back(chains.find(e[0]));
     std::sort(roots.begin(), roots.end());
     change.free_border_chains = static_cast<std::size_t>(std::unique(roots.begin(), roots.end()) - roots.begin());
-    if (!free_edges[s].empty()) change.free_border_where = work.vertices[free_edges[s].front()[0]];
+    change.free_border_where = work.vertices[free_edges[s].front()[0]];
   }
 }
-
 
 // Whether sheet `s`, cut to the box, crosses itself or folds onto itself (geo-validate's checks, on it alone).
 bool crosses_itself_in_box(const Work& work, std::size_t s, const Box& box) {
