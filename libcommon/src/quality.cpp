@@ -126,7 +126,17 @@ void percentiles(double* v, std::size_t n, MetricSummary& s) {
 
 // Statistics, band shares and histogram of one metric over v[0..n) (reordered).
 // `range` gives the histogram range; without one it comes from the metric and the data.
-MetricSummary summarize(double* v, std::size_t n, const MetricInfo& info, int bins, const Histogram* range) {
+// The nearest-rank p-th percentile of v[0..n) (reordered), as percentiles() ranks them.
+double percentile_of(double* v, std::size_t n, double p) {
+  if (n == 0) return kNaN;
+  const double rank = std::ceil(p / 100 * static_cast<double>(n));
+  const std::size_t k = rank < 1 ? 0 : std::min(n - 1, static_cast<std::size_t>(rank) - 1);
+  std::nth_element(v, v + k, v + n);
+  return v[k];
+}
+
+MetricSummary summarize(double* v, std::size_t n, const MetricInfo& info, int bins, const Histogram* range,
+                        const std::vector<double>& extra_percentiles) {
   MetricSummary s;
   s.stats.fill(kNaN);
   s.paper_bands.fill(kNaN);
@@ -185,6 +195,8 @@ MetricSummary summarize(double* v, std::size_t n, const MetricInfo& info, int bi
       ++s.histogram.counts[k];
     }
   }
+  // Last: they reorder v, which the histogram above no longer needs.
+  for (double p : extra_percentiles) s.percentiles.emplace_back(p, percentile_of(v, n, p));
   return s;
 }
 
@@ -435,11 +447,12 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
   for (int m = 0; m < kMetricCount; ++m) {
     std::copy(values[m].get(), values[m].get() + n, buffer.get());
     MetricSummary& whole = report.whole.metrics[m];
-    whole = summarize(buffer.get(), n, kMetrics[m], options.bins, nullptr);
+    whole = summarize(buffer.get(), n, kMetrics[m], options.bins, nullptr, options.percentiles);
     for (std::size_t g = 0; g < ids.size(); ++g)
       report.subdomains[g].metrics[m] = ids.size() == 1 ? whole
                                                         : summarize(values[m].get() + start[g], start[g + 1] - start[g],
-                                                                    kMetrics[m], options.bins, &whole.histogram);
+                                                                    kMetrics[m], options.bins, &whole.histogram,
+                                                                    options.percentiles);
   }
   return report;
 }
@@ -449,7 +462,15 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
 std::string Requirement::subject() const {
   std::string s = subdomain.empty() ? std::string() : subdomain + ":";
   if (is_count) return s + kCountNames[static_cast<int>(count)];
-  return s + metric_info(metric).name + "." + to_string(stat);
+  return s + metric_info(metric).name + "." + stat_text();
+}
+
+std::string Requirement::stat_text() const { return percentile >= 0 ? "p" + shortest(percentile) : to_string(stat); }
+
+double MetricSummary::percentile(double p) const {
+  for (const auto& [q, value] : percentiles)
+    if (q == p) return value;
+  return kNaN;
 }
 
 Requirement parse_requirement(const std::string& text) {
@@ -521,8 +542,22 @@ Requirement parse_requirement(const std::string& text) {
         r.stat = static_cast<Stat>(s);
         found = true;
       }
+    // Any other percentile: p followed by a number from 0 to 100.
+    if (!found && stat.size() > 1 && stat[0] == 'p') {
+      double p = -1;
+      const auto [end, error] = std::from_chars(stat.data() + 1, stat.data() + stat.size(), p);
+      found = error == std::errc() && end == stat.data() + stat.size() && p >= 0 && p <= 100;
+      if (found) {
+        r.percentile = p;
+        // The fixed ones under another spelling ("p5.0", "p50") are those.
+        for (const auto& [q, fixed] : {std::pair{1.0, Stat::p1}, {5.0, Stat::p5}, {50.0, Stat::median}, {99.0, Stat::p99}})
+          if (p == q) r.stat = fixed, r.percentile = -1;
+      }
+    }
     if (!found)
-      throw Error(where, "unknown statistic '" + std::string(stat) + "'; expected one of min, p1, p5, median, mean, p99, max");
+      throw Error(where, "unknown statistic '" + std::string(stat) +
+                             "'; expected one of min, p1, p5, median, mean, p99, max, or pN for another percentile "
+                             "(N from 0 to 100, such as p10 or p97.5)");
   }
   return r;
 }
@@ -579,8 +614,8 @@ std::vector<RequirementResult> evaluate(const std::vector<Requirement>& requirem
       res.value = static_cast<double>(count_of(*g, r.count));
       res.message = std::string(kCountNames[static_cast<int>(r.count)]) + " is " + shortest(res.value);
     } else {
-      res.value = (*g)[r.metric].stat(r.stat);
-      res.message = std::string(metric_info(r.metric).name) + " " + to_string(r.stat) + " is " + num(res.value, 10);
+      res.value = r.percentile >= 0 ? (*g)[r.metric].percentile(r.percentile) : (*g)[r.metric].stat(r.stat);
+      res.message = std::string(metric_info(r.metric).name) + " " + r.stat_text() + " is " + num(res.value, 10);
       if (g->tetrahedra == 0) res.message += " (no tetrahedra)";
     }
     res.passed = compare(res.value, r.op, r.number);
@@ -1047,6 +1082,7 @@ void write_group_json(JsonWriter& j, const GroupQuality& g) {
     j.key(m.name);
     j.begin_object();
     for (int k = 0; k < kStatCount; ++k) j.field(kStatNames[k], s.stats[k]);
+    for (const auto& [p, value] : s.percentiles) j.field("p" + shortest(p), value);
     if (m.paper_bands) {
       j.key("bands");
       j.begin_object();

@@ -181,6 +181,20 @@ run 1 geo-quality -o /dev/null --require 'min_dihedral>=60' --require 'upper:asp
 expect_in err "geo-quality: error: --require 'min_dihedral>=60': min_dihedral min is"
 expect_in err "--require 'upper:aspect_ratio<1.5': aspect_ratio max is"
 expect_not_in err "skew.median<1"
+# Any percentile, as a gate and in the JSON report.
+run 0 geo-quality --format json --require 'radius_ratio.p10>=0.1' --require 'lower:min_dihedral.p90>0' cube.mesh
+python3 - out <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+w = d["whole_mesh"]["metrics"]["radius_ratio"]
+assert w["p5"] <= w["p10"] <= w["median"], w
+assert "p90" in d["subdomains"][0]["metrics"]["min_dihedral"], d["subdomains"][0]["metrics"]["min_dihedral"].keys()
+assert all(r["passed"] for r in d["requirements"]), d["requirements"]
+EOF
+run 1 geo-quality -o /dev/null --require 'radius_ratio.p10>=0.999' cube.mesh
+expect_in err "--require 'radius_ratio.p10>=0.999': radius_ratio p10 is"
+run 2 geo-quality --require 'radius_ratio.p101>=0.5' cube.mesh
+expect_in err "or pN for another percentile"
 run 2 geo-quality --require 'min_dihedral>>10' cube.mesh
 expect_in err "expected a finite number"
 run 2 geo-quality --require 'min_angle>=10' cube.mesh

@@ -633,7 +633,7 @@ TEST(QualityRequirements, ParsesTheForms) {
 
 TEST(QualityRequirements, MalformedIsAUsageError) {
   for (const char* bad : {"min_dihedral", "min_dihedral=>10", "min_dihedral>=abc", "min_dihedral>=", "foo>1",
-                          "skew.p42<1", "negative_volumes.max==0", ":skew<1", "min_dihedral>=inf", "min_dihedral=10",
+                          "skew.p101<1", "skew.p-1<1", "skew.pfoo<1", "skew.p5x<1", "negative_volumes.max==0", ":skew<1", "min_dihedral>=inf", "min_dihedral=10",
                           ">=10", "skew<0.9x", "min_dihedral>=10>=2"}) {
     std::string message;
     EXPECT_EQ(error_status([&] { parse_requirement(bad); }, &message), kExitFailure) << bad;
@@ -670,6 +670,35 @@ TEST(QualityRequirements, EvaluatesOnWholeMeshAndSubdomains) {
   EXPECT_EQ(error_status([&] { evaluate(parse_requirements({"shale:skew<1"}), r); }, &message), kExitFailure);
   EXPECT_NE(message.find("no subdomain 'shale'"), std::string::npos) << message;
   EXPECT_NE(message.find("2 'sandstone'"), std::string::npos) << message;
+}
+
+// Any percentile: p10 of ten tetrahedra is the smallest of them (nearest
+// rank), p50.0 and p5.0 are the fixed median and p5, per subdomain too.
+TEST(QualityRequirements, AnyPercentile) {
+  EXPECT_EQ(parse_requirement("radius_ratio.p10>=0.6").percentile, 10);
+  EXPECT_EQ(parse_requirement("radius_ratio.p97.5>=0.6").percentile, 97.5);
+  const Requirement median = parse_requirement("radius_ratio.p50.0>=0.6");
+  EXPECT_LT(median.percentile, 0);
+  EXPECT_EQ(median.stat, Stat::median);
+  EXPECT_EQ(parse_requirement("skew.p5.0<1").stat, Stat::p5);
+
+  TetMesh mesh = tets_mesh({kRegular, kCorner, kCorner, kCorner, kCorner, kCorner, kCorner, kCorner, kCorner, kSliver},
+                           {1, 1, 1, 1, 1, 2, 2, 2, 2, 2});
+  QualityOptions options;
+  options.percentiles = {10, 95};
+  const QualityReport r = compute_quality(mesh, options);
+  const auto results = evaluate(parse_requirements({"radius_ratio.p10<0.2", "radius_ratio.p95>0.99",
+                                                    "1:radius_ratio.p10>0.5", "min_dihedral.p0<1"}),
+                                r);
+  // p0 was not computed: no value, so the requirement fails rather than passing unseen.
+  ASSERT_EQ(results.size(), 4u);
+  EXPECT_TRUE(results[0].passed) << results[0].message;   // the sliver is the lowest tenth
+  EXPECT_TRUE(results[1].passed) << results[1].message;   // nearest rank 10 of 10: the regular one
+  EXPECT_TRUE(results[2].passed) << results[2].message;   // subdomain 1 has no sliver
+  EXPECT_FALSE(results[3].passed);
+  EXPECT_NE(results[0].message.find("radius_ratio p10 is"), std::string::npos) << results[0].message;
+  EXPECT_NEAR(r.whole[Metric::radius_ratio].percentile(95), 1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(r.whole[Metric::radius_ratio].percentile(42)));
 }
 
 // ---------------------------------------------------------------- fidelity

@@ -1,5 +1,6 @@
 // geo-quality: element quality of a tetrahedral mesh, gates for make and CI,
 // and the mesh's fidelity to the labelled model it came from.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -65,6 +66,10 @@ int main(int argc, char** argv) {
       ->default_val(max_elements);
   return tool.run(argc, argv, [&] {
     const std::vector<geotet::Requirement> requirements = geotet::parse_requirements(requires_);
+    for (const geotet::Requirement& r : requirements)
+      if (r.percentile >= 0 && std::find(options.percentiles.begin(), options.percentiles.end(), r.percentile) ==
+                                   options.percentiles.end())
+        options.percentiles.push_back(r.percentile);
     Stopwatch clock;
     geotet::MeshReadOptions read_options;
     read_options.max_elements = max_elements;

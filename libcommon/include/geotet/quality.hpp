@@ -81,7 +81,10 @@ struct MetricSummary {
   std::array<double, 3> paper_bands{};     // shares <= 0.2, >= 0.5, > 0.4
   std::array<double, 5> ansys_bands{};     // shares < 0.25, < 0.5, < 0.75, < 0.9, >= 0.9
   Histogram histogram;
+  // Further percentiles asked for (QualityOptions::percentiles): {p, value}.
+  std::vector<std::pair<double, double>> percentiles;
   double stat(Stat s) const { return stats[static_cast<int>(s)]; }
+  double percentile(double p) const;  // one of `percentiles`; NaN when not computed
 };
 
 struct GroupQuality {
@@ -151,9 +154,13 @@ struct Requirement {
   Metric metric = Metric::volume;
   Count count = Count::tetrahedra;
   Stat stat = Stat::min;
+  // A percentile not among the fixed statistics ("p10", "p95.5"), 0 to 100;
+  // negative when `stat` applies.
+  double percentile = -1;
   CompareOp op = CompareOp::ge;
   double number = 0;
   std::string subject() const;  // "sandstone:min_dihedral.min"
+  std::string stat_text() const;  // "min", "p10"
 };
 
 // Throws Error (exit 2) saying what was expected.
@@ -183,6 +190,7 @@ struct MeshStructure {
 
 struct QualityOptions {
   int bins = 20;
+  std::vector<double> percentiles;  // further percentiles to compute (0 to 100), such as a requirement's p10
   std::size_t listed_bad = 10;  // how many negative/zero tetrahedra to name
 };
 
