@@ -4,6 +4,8 @@
     tetgen_compare.py poly   MODEL.gtc OUT.poly         # PLC with one region point per subdomain seed
     tetgen_compare.py report OUT.1.node OUT.1.ele MODEL.volumes
                                                         # tets, min/max dihedral, under 10, worst volume error
+    tetgen_compare.py medit  OUT.1.node OUT.1.ele OUT.mesh
+                                                        # TetGen's mesh as Medit, for geo-quality
 
 The .gtc parser follows man/geotet-complex.5 (comments and blank lines
 skipped; counts before lists). TetGen's region attribute is our subdomain id.
@@ -94,13 +96,37 @@ def dihedrals(p):
             for i in range(4) for j in range(i + 1, 4)]
 
 
+def rows(path):
+    with open(path) as f:
+        for line in f:
+            line = line.split("#")[0].split()
+            if line:
+                yield line
+
+
+def write_medit(node_path, ele_path, out):
+    nodes = rows(node_path)
+    count = int(next(nodes)[0])
+    index, points = {}, []
+    for _ in range(count):
+        r = next(nodes)
+        index[int(r[0])] = len(points) + 1
+        points.append(r[1:4])
+    eles = rows(ele_path)
+    tets = int(next(eles)[0])
+    with open(out, "w") as f:
+        f.write(f"MeshVersionFormatted 2\nDimension 3\nVertices\n{count}\n")
+        for p in points:
+            f.write(f"{p[0]} {p[1]} {p[2]} 0\n")
+        f.write(f"Tetrahedra\n{tets}\n")
+        for _ in range(tets):
+            r = next(eles)
+            region = int(float(r[5])) if len(r) > 5 else 0
+            f.write(" ".join(str(index[int(x)]) for x in r[1:5]) + f" {region}\n")
+        f.write("End\n")
+
+
 def report(node_path, ele_path, volumes_path):
-    def rows(path):
-        with open(path) as f:
-            for line in f:
-                line = line.split("#")[0].split()
-                if line:
-                    yield line
     nodes = rows(node_path)
     count = int(next(nodes)[0])
     points = {}
@@ -127,5 +153,7 @@ def report(node_path, ele_path, volumes_path):
 if __name__ == "__main__":
     if sys.argv[1] == "poly":
         write_poly(sys.argv[2], sys.argv[3])
+    elif sys.argv[1] == "medit":
+        write_medit(sys.argv[2], sys.argv[3], sys.argv[4])
     else:
         report(sys.argv[2], sys.argv[3], sys.argv[4])

@@ -42,16 +42,40 @@ run 0 mesh2flac3d parallel-fine.mesh -o parallel-fine.f3grid
 # The sliver removal reports what it did; --no-improve leaves CGAL's mesh.
 run 0 geo-mesh -v --cell-size 12 --improve-angle 14 --improve-passes 5 "$TESTDATA/layercake.gtc" -o improved.mesh
 expect_in err "improve: "
-expect_in err "below 14.0 or above 170.0 deg"
+expect_in err "below 14.0 or above 160.0 deg"
 run 0 geo-mesh -v --cell-size 12 --no-improve "$TESTDATA/layercake.gtc" -o raw.mesh
 expect_not_in err "improve: "
+# The bulk stage (on by default) raises the radius ratio's p5 and median over
+# the sliver removal alone (--smooth 0), and the largest angle stays under
+# --improve-max-angle; with two threads the same mesh as with one.
+run 0 geo-mesh -v --threads 1 --cell-size 4 --smooth 0 "$TESTDATA/lens.gtc" -o alone.mesh
+run 0 geo-mesh -v --threads 1 --cell-size 4 "$TESTDATA/lens.gtc" -o bulk.mesh
+expect_in err "sweeps)"
+for f in alone bulk; do
+  run 0 geo-quality --format json "$f.mesh"
+  cp out "$f.json"
+done
+python3 - alone.json bulk.json <<'EOF'
+import json, sys
+a, b = (json.load(open(f))["whole_mesh"]["metrics"] for f in sys.argv[1:3])
+print("lens at cell size 4: radius ratio p5 %.3f -> %.3f, median %.3f -> %.3f, largest angle %.1f -> %.1f"
+      % (a["radius_ratio"]["p5"], b["radius_ratio"]["p5"], a["radius_ratio"]["median"], b["radius_ratio"]["median"],
+         a["max_dihedral"]["max"], b["max_dihedral"]["max"]))
+assert b["radius_ratio"]["p5"] > a["radius_ratio"]["p5"] + 0.02, "p5 not raised"
+assert b["radius_ratio"]["median"] > a["radius_ratio"]["median"], "median not raised"
+assert b["min_dihedral"]["min"] >= 12 and b["max_dihedral"]["max"] <= 160, (b["min_dihedral"]["min"], b["max_dihedral"]["max"])
+EOF
+run 0 geo-quality bulk.mesh --against "$TESTDATA/lens.gtc" --require 'radius_ratio.p5>=0.5'
+run 0 geo-mesh --threads 1 --cell-size 4 --improve-max-angle 150 "$TESTDATA/lens.gtc" -o max150.mesh
+run 0 geo-quality max150.mesh --require 'max_dihedral<=150'
 # Grading: fewer tetrahedra than the uniform size at the surfaces.
 run 0 geo-mesh --cell-size 5 "$TESTDATA/layercake.gtc" -o uniform.mesh
 run 0 geo-mesh --cell-size 25 --facet-size 5 --grade 0.3 "$TESTDATA/layercake.gtc" -o graded.mesh
 uniform=$(awk '/^Tetrahedra/ { getline; print; exit }' uniform.mesh)
 graded=$(awk '/^Tetrahedra/ { getline; print; exit }' graded.mesh)
 [ "$graded" -lt "$uniform" ] || fail "graded mesh has $graded tetrahedra, uniform $uniform"
-for bad in "--grade -1" "--improve-angle 0" "--improve-angle 80" "--improve-passes -1"; do
+for bad in "--grade -1" "--improve-angle 0" "--improve-angle 80" "--improve-passes -1" "--improve-max-angle 70" \
+  "--improve-max-angle 180" "--smooth -1"; do
   # shellcheck disable=SC2086
   run 2 geo-mesh $bad --cell-size 12 "$TESTDATA/layercake.gtc" -o bad.mesh
   expect_in err "geo-mesh: error: ${bad%% *}: "

@@ -22,6 +22,8 @@
 #include <set>
 #include <sstream>
 
+#include <tbb/global_control.h>
+
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
@@ -622,6 +624,7 @@ TEST(MeshImprove, KeepsStrataSurfacesAndConformity) {
   const TetMesh raw = mesh_complex(complex, o).mesh;
   ImproveOptions io;
   io.target_angle = 15;
+  io.smoothing_sweeps = 0;  // the sliver removal alone
   TetMesh improved = raw;
   const SurfaceIndex index(complex);
   const ImproveReport r = improve_mesh(improved, &index, io);
@@ -648,6 +651,66 @@ TEST(MeshImprove, KeepsStrataSurfacesAndConformity) {
   EXPECT_EQ(again.tetrahedra, improved.tetrahedra);
 }
 
+TEST(MeshImprove, RadiusRatioMatchesTheQualityMetric) {
+  const std::array<std::array<Point, 4>, 3> tets{{{Point{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+                                                  {Point{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}},
+                                                  {Point{0, 0, 0}, {1, 0, 0.01}, {1, 1, 0}, {0, 1, 0.01}}}};
+  for (const auto& t : tets)
+    EXPECT_NEAR(tet_radius_ratio(t[0], t[1], t[2], t[3]), tet_quality(t[0], t[1], t[2], t[3])[Metric::radius_ratio],
+                1e-12);
+  EXPECT_NEAR(tet_radius_ratio(tets[1][1], tets[1][0], tets[1][2], tets[1][3]), 1, 1e-12);  // regular
+  EXPECT_LT(tet_radius_ratio(tets[1][0], tets[1][1], tets[1][2], tets[1][3]), 0);           // inverted
+}
+
+// The bulk stage on a CGAL mesh of the split cube (planar surfaces, so no
+// volume may move): a better radius ratio at p5 and the median, no new
+// sliver, the surface triangles, curves, strata and conformity kept, and the
+// same bytes with one thread and with two.
+TEST(MeshImprove, BulkStageRaisesTheRadiusRatioAndKeepsTheModel) {
+  const SurfaceComplex complex = split_cube(false);
+  MeshOptions o = quick_options(0.1);
+  o.improve = false;
+  const TetMesh raw = mesh_complex(complex, o).mesh;
+  auto radius_ratios = [](const TetMesh& m) {
+    std::vector<double> r;
+    for (const Tetrahedron& t : m.tetrahedra)
+      r.push_back(tet_radius_ratio(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]));
+    std::sort(r.begin(), r.end());
+    return std::array<double, 2>{r[r.size() / 20], r[r.size() / 2]};
+  };
+  const SurfaceIndex index(complex);
+  ImproveOptions io;
+  io.smoothing_sweeps = 2;
+  io.max_passes = 0;  // the bulk stage alone
+  auto improve_with_threads = [&](int threads) {
+    tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    TetMesh m = raw;
+    const ImproveReport r = improve_mesh(m, &index, io);
+    return std::pair{m, r};
+  };
+  const auto [improved, r] = improve_with_threads(1);
+  const auto before = radius_ratios(raw), after = radius_ratios(improved);
+  std::cout << "[ bulk     ] split cube, " << raw.tetrahedra.size() << " tetrahedra: radius ratio p5 " << before[0]
+            << " -> " << after[0] << ", median " << before[1] << " -> " << after[1] << " (" << r.bulk_moves
+            << " moves, " << r.bulk_edge_removals << " edge removals, " << r.bulk_face_flips << " face flips)\n";
+  EXPECT_GT(r.bulk_moves, 0u);
+  EXPECT_GT(after[0], before[0] + 0.02);
+  EXPECT_GT(after[1], before[1] + 0.01);
+  EXPECT_EQ(improved.triangles, raw.triangles);
+  EXPECT_EQ(improved.edges, raw.edges);
+  EXPECT_EQ(conformity_faults(improved), 0u);
+  for (const auto& [ref, volume] : volumes_by_ref(raw))
+    EXPECT_NEAR(volumes_by_ref(improved)[ref], volume, 1e-12 * volume) << ref;
+  double worst = 180;
+  for (const Tetrahedron& t : improved.tetrahedra)
+    worst = std::min(worst, min_dihedral_angle(improved.vertices[t[0]], improved.vertices[t[1]],
+                                               improved.vertices[t[2]], improved.vertices[t[3]]));
+  EXPECT_GE(worst, std::min(r.min_dihedral_before, io.target_angle));
+  const auto [with_two, r2] = improve_with_threads(2);
+  EXPECT_EQ(with_two.vertices, improved.vertices);
+  EXPECT_EQ(with_two.tetrahedra, improved.tetrahedra);
+}
+
 // A flat tetrahedron on a planar surface, as CGAL's parallel mesher leaves
 // them: the square abcd on z = 0 is split along ac for the surface (and the
 // stratum below) but along bd for the stratum above, and the flat abcd fills
@@ -671,7 +734,9 @@ TEST(MeshImprove, RemovesAFlatTetrahedronOnAPlanarSurface) {
       m.triangle_refs.push_back(2);
     }
   const auto volumes = volumes_by_ref(m);
-  const ImproveReport r = improve_mesh(m, nullptr);
+  ImproveOptions sliver_removal_alone;
+  sliver_removal_alone.smoothing_sweeps = 0;
+  const ImproveReport r = improve_mesh(m, nullptr, sliver_removal_alone);
   EXPECT_LT(r.min_dihedral_before, 0);
   EXPECT_EQ(r.edge_removals, 1u);
   EXPECT_GT(r.min_dihedral_after, 30);

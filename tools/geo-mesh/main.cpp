@@ -85,8 +85,8 @@ int main(int argc, char** argv) {
   app.add_option("--radius-edge", o.radius_edge, "Largest circumradius / shortest edge of a tetrahedron")
       ->default_val(o.radius_edge);
   app.add_option("--grade", o.grade,
-                 "Grow the cell size away from the surfaces at this rate, from their facet size up to the stratum's "
-                 "(0: one size per stratum)")
+                 "Grow the cell size away from the surfaces at this rate, from the size of their triangles up to the "
+                 "stratum's (0: one size per stratum)")
       ->default_val(o.grade);
   app.add_option("--feature-angle", o.feature_angle, "Edges sharper than this (degrees) become protected curves")
       ->default_val(o.feature_angle);
@@ -95,12 +95,19 @@ int main(int argc, char** argv) {
   app.add_flag("--perturb,!--no-perturb", o.perturb.enabled, "Run (or not) CGAL's sliver perturber (default off: slow, and our sliver removal does better)");
   app.add_flag("--exude,!--no-exude", o.exude.enabled, "Run (or not) the sliver exuder (default on; with several threads only when --exude-time is given)");
   app.add_flag("--improve,!--no-improve", o.improve,
-               "Run (or not) our sliver removal after CGAL's optimisers: flips and smoothing (default on)");
+               "Run (or not) our mesh improvement after CGAL's optimisers: the bulk's flips and smoothing, then the "
+               "sliver removal (default on)");
   app.add_option("--improve-angle", o.improvement.target_angle,
-                 "Sliver removal works on tetrahedra with a dihedral angle below this (and on those above 170), degrees")
+                 "Sliver removal works on tetrahedra with a dihedral angle below this, degrees")
       ->default_val(o.improvement.target_angle);
+  app.add_option("--improve-max-angle", o.improvement.max_angle,
+                 "Sliver removal also works on tetrahedra with a dihedral angle above this, degrees")
+      ->default_val(o.improvement.max_angle);
   app.add_option("--improve-passes", o.improvement.max_passes, "Most sliver-removal passes")
       ->default_val(o.improvement.max_passes);
+  app.add_option("--smooth", o.improvement.smoothing_sweeps,
+                 "Sweeps of the bulk smoothing (every vertex towards its ODT point, within its surface or curve; 0: none)")
+      ->default_val(o.improvement.smoothing_sweeps);
   app.add_flag("--paper", paper, "The paper's optimisers: ODT, Lloyd, perturb and exude");
   app.add_option("--odt-time", o.odt.time_limit, "ODT time limit, seconds (0: none)")->default_val(o.odt.time_limit);
   app.add_option("--lloyd-time", o.lloyd.time_limit, "Lloyd time limit, seconds (0: none)")->default_val(o.lloyd.time_limit);

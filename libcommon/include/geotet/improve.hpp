@@ -1,4 +1,13 @@
-// Sliver removal of our own, after CGAL's optimisers: CGAL 5.5's perturber
+// Mesh improvement of our own, after CGAL's optimisers, in two stages.
+//
+// The bulk: rounds of flips (edge removals and 2-3 flips inside a stratum
+// that raise the worst radius ratio of the tetrahedra they replace) and
+// smoothing, each vertex moved towards its optimal-Delaunay (ODT) point
+// within its freedom (below) where its star's mean radius ratio rises and its
+// worst does not fall; vertices that share no tetrahedron move together, in
+// parallel, with the same result on any number of threads.
+//
+// Then sliver removal: CGAL 5.5's perturber
 // and exuder leave tetrahedra with dihedral angles of 1 to 4 degrees (facts.md),
 // mostly where a stratum's wedge meets a surface or leans on a feature curve.
 // In the spirit of Klingner and Shewchuk's mesh improvement: topological flips
@@ -28,15 +37,24 @@ class SurfaceIndex;
 
 struct ImproveOptions {
   // Degrees: tetrahedra with a dihedral angle under target_angle or over
-  // max_angle are worked on. Measured on the bundled example (faulted.obj,
-  // cell size 12, one thread): the minimum alone left two 177-degree
-  // tetrahedra; with 170 the largest is 167.7, the removal 0.48 -> 0.6 s.
+  // max_angle are worked on, both objectives on a par (the minimum alone
+  // left two 177-degree tetrahedra on the bundled example). With the bulk
+  // stage before it, 160 holds on every testdata model but hardcorner and on
+  // RING A1 and A2 (bench/bench_bulk.sh).
   double target_angle = 12;
-  double max_angle = 170;
+  double max_angle = 160;
   // Passes over the slivers; they stop early when nothing improves. Measured on
   // the faulted model with defaults: 30 passes left 10.4 degrees, 100 left 11.3,
   // for 0.3 s more (each pass visits only the tetrahedra below the target).
   int max_passes = 100;
+  // Rounds of the bulk stage, before the sliver removal: flips of the
+  // tetrahedra with a radius ratio under 0.6, then a sweep of smoothing over
+  // every vertex that may move (0: none). Measured with default sizes, two
+  // threads (bench/results/bulk-2026-12-20.md): radius ratio p5 / median on
+  // RING A1 0.39 / 0.68 -> 0.48 / 0.71, on the faulted model 0.38 / 0.67 ->
+  // 0.46 / 0.70, for -9 to +45 percent time per model in one run (noise about
+  // 30 percent); at size 250 on A1 0.66 / 0.85.
+  int smoothing_sweeps = 2;
 };
 
 struct ImproveReport {
@@ -48,6 +66,8 @@ struct ImproveReport {
   // diagonal under them (counted among the edge removals).
   std::size_t flat_on_surfaces = 0;
   int passes = 0;
+  std::size_t bulk_moves = 0, bulk_edge_removals = 0, bulk_face_flips = 0;
+  int bulk_sweeps = 0;
 };
 
 // Improves `mesh` in place. Vertices on a surface triangle of the mesh are
@@ -56,6 +76,8 @@ struct ImproveReport {
 // Deterministic: the same mesh gives the same result.
 ImproveReport improve_mesh(TetMesh& mesh, const SurfaceIndex* surfaces, const ImproveOptions& options = {});
 
+// Radius ratio 3r/R of a tetrahedron (1 regular), signed like its volume.
+double tet_radius_ratio(const Point& p0, const Point& p1, const Point& p2, const Point& p3);
 // Minimum dihedral angle of a tetrahedron in degrees; negative when it is not
 // positively oriented (or flat).
 double min_dihedral_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3);

@@ -55,7 +55,13 @@ struct MeshOptions {
   // feature protection terminates where curves nearly touch.
   std::optional<double> edge_min_size;
   double facet_angle = 25;   // degrees, lower bound on surface triangle angles
-  double radius_edge = 3;    // upper bound on a tetrahedron's circumradius / shortest edge
+  // Upper bound on a tetrahedron's circumradius / shortest edge. 2, not
+  // CGAL's 3: measured with default sizes, two threads, without the bulk
+  // stage (bench/results/bulk-2026-12-20.md), it raised the radius ratio's p5
+  // on RING A1 from 0.30 to 0.39 and on the faulted model from 0.29 to 0.38,
+  // for 17 to 24 percent more tetrahedra; below 2 CGAL's refinement is not
+  // known to terminate.
+  double radius_edge = 2;
   double feature_angle = 60; // degrees: edges sharper than this become protected curves
   // The first placement of the protecting balls on the curves: CGAL's sizes
   // and spacing computed apart and inserted at once (mesh_cgal.cpp), or CGAL's
@@ -65,9 +71,11 @@ struct MeshOptions {
   // For tests: run CGAL's repair on our placement even when it holds CGAL's
   // rules, and say (-v) how many balls it changed.
   bool verify_ball_placement = false;
-  // Grading inside strata: the cell size at a point is the facet size of the
-  // nearest input surface plus grade times the distance to it, up to the
-  // stratum's cell size. 0: one size per stratum (the paper's method).
+  // Grading inside strata: the cell size at a point grows from the size of
+  // the surface triangles near it (the circumradius of a regular tetrahedron
+  // on their edges) at this rate with the distance, up to the stratum's cell
+  // size; the surfaces are refined first, then the cells. 0: one size per
+  // stratum (the paper's method).
   double grade = 0;
 
   OptimiserSettings odt{false, 0, 50, 0};

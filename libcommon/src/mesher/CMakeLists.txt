@@ -6,6 +6,7 @@ add_library(geotet_mesher STATIC
   surface_index.cpp
   mesh_cgal.cpp
   improve.cpp
+  size_field.cpp
   voxel_locator.cpp
 )
 if(NOT TARGET CGAL::TBB_support)

@@ -8,7 +8,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -39,6 +41,21 @@ constexpr double kMaxProjection = 0.25;
 // faces is at most this times its longest edge.
 constexpr double kFlatHeight = 1e-6;
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+// The bulk's flips compare radius ratios scaled to the size of angles in
+// degrees, so that kMinGain means as much.
+constexpr double kBulkScale = 100;
+// Radius ratio above which a tetrahedron has no dihedral angle past the
+// sliver targets (checked only below it).
+constexpr double kShapeCheckedBelow = 0.5;
+// The bulk smoothing leaves a vertex whose tetrahedra all have a radius ratio
+// above this (measured on RING A1 at size 300: 2 sweeps 1.2 s instead of 2.0,
+// median 0.847 instead of 0.854).
+constexpr double kBulkSettled = 0.7;
+// Before each sweep, flips on the tetrahedra with a smaller radius ratio
+// (measured on RING A1 and the faulted model at 1/50 of the diagonal, two
+// sweeps: 0.5 gave p5 0.541 and 0.554, 0.7 0.548 and 0.577; 0.8 little more
+// for a third more time).
+constexpr double kBulkFlipBelow = 0.6;
 // Edge splits add vertices: at most this share of the mesh's vertices (and at
 // least kMinSplits), a guard against a region that keeps asking for more
 // (measured: 16 splits on the faulted model's 17k vertices, 39 on hardcorner's 3k).
@@ -124,6 +141,7 @@ class Improver {
     ImproveReport report;
     const auto before = worst(&report.slivers_before);
     report.min_dihedral_before = before[0], report.max_dihedral_before = before[1];
+    if (options_.smoothing_sweeps > 0) improve_bulk(report);
     const std::size_t max_splits =
         std::max(kMinSplits, static_cast<std::size_t>(kMaxSplitShare * static_cast<double>(points_.size())));
     for (int pass = 0; pass < options_.max_passes; ++pass) {
@@ -184,6 +202,7 @@ class Improver {
     return extremes[0] < 0 ? extremes[0] : std::min(extremes[0], max_angle_scale_ * (180 - extremes[1]));
   }
   double shape_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3) const {
+    if (bulk_mode_) return kBulkScale * tet_radius_ratio(p0, p1, p2, p3);
     return shape_from(dihedral_extremes(p0, p1, p2, p3));
   }
   // A tetrahedron's shape angle (above), remembered until one of its
@@ -459,6 +478,138 @@ class Improver {
     if (best <= before + kMinGain) return false;
     move(v, best_point);
     return true;
+  }
+
+  // ---- The bulk: radius ratio raised everywhere, not only at slivers. ----
+
+  // Vertices in classes that share no tetrahedron (greedy, in vertex order):
+  // the vertices of one class can move at the same time, each seeing the
+  // others fixed, so that the result does not depend on the thread count.
+  std::vector<std::vector<std::uint32_t>> independent_classes() const {
+    const std::size_t n = points_.size();
+    std::vector<std::uint32_t> colour(n, ~0u);
+    std::vector<std::vector<std::uint32_t>> classes;
+    std::vector<std::uint32_t> seen;  // by colour: the last vertex that saw it used
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (removed_[v] || freedom_[v] == Freedom::fixed || incident_[v].empty()) continue;
+      for (std::uint32_t t : incident_[v])
+        for (std::uint32_t u : tets_[t])
+          if (u != v && colour[u] != ~0u) seen[colour[u]] = v;
+      std::uint32_t c = 0;
+      while (c < seen.size() && seen[c] == v) ++c;
+      if (c == seen.size()) seen.push_back(~0u), classes.emplace_back();
+      colour[v] = c;
+      classes[c].push_back(v);
+    }
+    return classes;
+  }
+
+  struct StarBulk {
+    double worst_ratio = 1, ratio_sum = 0, worst_shape = 180;
+  };
+  StarBulk star_bulk(std::uint32_t v, const Point& p) const {
+    StarBulk s;
+    for (std::uint32_t t : incident_[v]) {
+      std::array<Point, 4> q;
+      for (int i = 0; i < 4; ++i) q[i] = tets_[t][i] == v ? p : points_[tets_[t][i]];
+      const double r = tet_radius_ratio(q[0], q[1], q[2], q[3]);
+      s.worst_ratio = std::min(s.worst_ratio, r);
+      s.ratio_sum += r;
+      if (r < kShapeCheckedBelow) s.worst_shape = std::min(s.worst_shape, shape_from(dihedral_extremes(q[0], q[1], q[2], q[3])));
+      if (r <= 0) break;
+    }
+    return s;
+  }
+
+  // Where optimal Delaunay triangulation smoothing (Chen and Xu) puts v: the
+  // volume-weighted mean of its tetrahedra's circumcentres.
+  std::optional<Point> odt_point(std::uint32_t v) const {
+    Point sum{0, 0, 0};
+    double weight = 0;
+    for (std::uint32_t t : incident_[v]) {
+      const Tetrahedron& k = tets_[t];
+      const Point& o = points_[k[0]];
+      const Point a = points_[k[1]] - o, b = points_[k[2]] - o, c = points_[k[3]] - o;
+      const double det = dot(a, cross(b, c));
+      if (!(det > 0)) return std::nullopt;
+      const Point centre = o + (1.0 / (2 * det)) * (dot(a, a) * cross(b, c) + dot(b, b) * cross(c, a) +
+                                                  dot(c, c) * cross(a, b));
+      sum = sum + det * centre;
+      weight += det;
+    }
+    if (!(weight > 0)) return std::nullopt;
+    return (1.0 / weight) * sum;
+  }
+
+  // One vertex: towards its ODT point (the whole step, then half, then a
+  // quarter), within its freedom, kept when the star's mean radius ratio
+  // rises while its worst does not fall and no angle passes the sliver
+  // targets that had not. On a curved surface the step is judged in the
+  // tangent plane first and again once brought back onto the surface (one
+  // closest-point query per step that passes, the costly part).
+  bool smooth_for_bulk(std::uint32_t v) {
+    const Point start = points_[v];
+    const StarBulk before = star_bulk(v, start);
+    if (before.worst_ratio > kBulkSettled) return false;
+    const std::optional<Point> target = odt_point(v);
+    if (!target) return false;
+    const Point step = constrain(v, *target - start);
+    if (norm(step) == 0) return false;
+    const double worst_shape = std::min(before.worst_shape, options_.target_angle);
+    auto better = [&](const Point& p) {
+      const StarBulk after = star_bulk(v, p);
+      return after.worst_ratio >= before.worst_ratio && after.ratio_sum > before.ratio_sum * (1 + 1e-6) &&
+             after.worst_shape >= worst_shape;
+    };
+    for (double fraction : {1.0, 0.5, 0.25}) {
+      Point candidate = start + fraction * step;
+      if (freedom_[v] == Freedom::plane) candidate = candidate - dot(candidate - start, axis_[v]) * axis_[v];
+      if (!better(candidate)) continue;
+      if (freedom_[v] == Freedom::curved && !(place(v, candidate) && better(candidate))) continue;
+      move(v, candidate);
+      return true;
+    }
+    return false;
+  }
+
+  // Flips (edge removals, 2-3 face flips) that raise the worst radius ratio
+  // of the tetrahedra they replace, on every tetrahedron below the bound.
+  std::size_t flip_for_bulk(double bound, ImproveReport& report) {
+    bulk_mode_ = true;
+    std::fill(quality_.begin(), quality_.end(), kUnknown);
+    std::vector<std::pair<double, std::uint32_t>> poor;
+    for (std::uint32_t t = 0; t < tets_.size(); ++t)
+      if (alive_[t] && quality(t) < kBulkScale * bound) poor.emplace_back(quality(t), t);
+    std::sort(poor.begin(), poor.end());
+    std::size_t flips = 0;
+    for (const auto& [q, t] : poor) {
+      if (!alive_[t] || quality(t) >= kBulkScale * bound) continue;
+      if (try_edge_removals(t)) ++flips, ++report.bulk_edge_removals;
+      else if (try_face_flips(t)) ++flips, ++report.bulk_face_flips;
+    }
+    bulk_mode_ = false;
+    std::fill(quality_.begin(), quality_.end(), kUnknown);
+    return flips;
+  }
+
+  void improve_bulk(ImproveReport& report) {
+    for (int sweep = 0; sweep < options_.smoothing_sweeps; ++sweep) {
+      flip_for_bulk(kBulkFlipBelow, report);
+      const std::vector<std::vector<std::uint32_t>> classes = independent_classes();
+      std::size_t moved = 0;
+      for (const std::vector<std::uint32_t>& members : classes) {
+        moved += tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, members.size(), 256), std::size_t{0},
+            [&](const tbb::blocked_range<std::size_t>& r, std::size_t count) {
+              for (std::size_t i = r.begin(); i != r.end(); ++i) count += smooth_for_bulk(members[i]);
+              return count;
+            },
+            std::plus<>());
+      }
+      report.bulk_moves += moved;
+      ++report.bulk_sweeps;
+      if (moved == 0) break;
+    }
   }
 
   std::vector<std::uint32_t> tets_with(std::uint32_t a, std::uint32_t b) const {
@@ -866,6 +1017,7 @@ class Improver {
   EdgeSet curve_edges_{kNoEdge};    // edges of feature curves
   detail::FlatMap<FaceKey, std::size_t, FaceHash> surface_faces_{kNoFace};  // -> index in mesh_.triangles
   std::size_t surface_diagonals_ = 0;  // flat tetrahedra taken off a surface
+  bool bulk_mode_ = false;  // shape_angle is the radius ratio (scaled), for the bulk's flips
 };
 
 }  // namespace
@@ -898,6 +1050,16 @@ std::array<double, 2> dihedral_extremes(const Point& p0, const Point& p1, const 
     }
   return {std::acos(std::clamp(largest_cosine, -1.0, 1.0)) * kRadiansToDegrees,
           std::acos(std::clamp(smallest_cosine, -1.0, 1.0)) * kRadiansToDegrees};
+}
+
+double tet_radius_ratio(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
+  const Point a = p1 - p0, b = p2 - p0, c = p3 - p0;
+  const double det = dot(a, cross(b, c));
+  // Twice the face areas; the circumcentre relative to p0 is N / (2 det).
+  const double area2 = norm(cross(b, c)) + norm(cross(c, a)) + norm(cross(a, b)) + norm(cross(b - a, c - a));
+  const double n = norm(dot(a, a) * cross(b, c) + dot(b, b) * cross(c, a) + dot(c, c) * cross(a, b));
+  // r = |det| / area2, R = n / (2 |det|): 3r/R = 6 det^2 / (area2 n), signed like the volume.
+  return area2 * n > 0 ? 6 * det * std::abs(det) / (area2 * n) : 0.0;
 }
 
 double min_dihedral_angle(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {

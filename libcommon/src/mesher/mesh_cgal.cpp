@@ -38,6 +38,7 @@
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
 #include "mesh_cgal.hpp"
+#include "size_field.hpp"
 #include "voxel_locator.hpp"
 
 namespace geotet::detail {
@@ -192,19 +193,18 @@ struct SizeTables {
   }
 };
 
-// With --grade: the facet size of the nearest input surface grown linearly
-// with the distance to it (a Lipschitz sizing field; the AABB tree's queries
-// are read-only, so the parallel mesher may call it from every thread).
+// With --grade: the cell size follows the surface mesh. The surfaces are
+// refined first (cells unbounded); then each surface triangle seeds a size
+// field (size_field.hpp) with the circumradius of a regular tetrahedron on
+// its mean edge, grown at `rate` away from it, and the cells are refined
+// within the smaller of that and their stratum's size. Today's surface
+// triangles, not the facet size asked for: on curved surfaces the facet
+// distance makes them smaller, and cells the stratum's size beside them are
+// where the bulk's quality was lost (RING A1 with default sizes: three
+// quarters of the tetrahedra had all four vertices on surfaces).
 struct Grading {
   double rate = 0;
-  const SurfaceIndex* index = nullptr;
-  Point offset{0, 0, 0};                               // CGAL's coordinates + offset = the model's
-  std::vector<std::vector<double>> part_facet_size;  // by surface, part
-  double at(const K::Point_3& p, double stratum_size) const {
-    const SurfaceIndex::Hit near = index->closest(Point{p.x(), p.y(), p.z()} + offset);
-    const TriangleRef& r = index->triangles()[near.triangle];
-    return std::min(stratum_size, part_facet_size[r.surface][r.part] + rate * near.distance);
-  }
+  std::unique_ptr<SizeField> field;  // set between the two refinements
 };
 
 struct CellSize {
@@ -212,7 +212,7 @@ struct CellSize {
   const Grading* grading;
   double operator()(const K::Point_3& p, int, const Index& index) const {
     const double size = SizeTables::lookup(t->cell, index, t->fallback);
-    return grading->rate > 0 ? grading->at(p, size) : size;
+    return grading->field ? std::min(size, grading->field->at(Point{p.x(), p.y(), p.z()})) : size;
   }
 };
 struct FacetSize {
@@ -1137,8 +1137,30 @@ PlacementReport protect_placed(C3t3Of<Tag>& c3t3, const Domain& domain, const Ed
 #endif
 }
 
+// The size field of the surface mesh in c3t3 (Grading, above).
+template <class C3t3>
+std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, double rate) {
+  constexpr double kRegularCircumradiusPerEdge = 0.6123724356957945;  // sqrt(6) / 4
+  std::vector<SizeField::Seed> seeds;
+  seeds.reserve(c3t3.number_of_facets_in_complex());
+  Point lo{0, 0, 0}, hi{0, 0, 0};
+  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
+    std::array<Point, 3> p;
+    for (int k = 0; k < 3; ++k) {
+      const auto& q = f->first->vertex((f->second + 1 + k) & 3)->point().point();
+      p[k] = Point{q.x(), q.y(), q.z()};
+    }
+    const double edge = (distance(p[0], p[1]) + distance(p[1], p[2]) + distance(p[2], p[0])) / 3;
+    const Point centre = (1.0 / 3) * (p[0] + p[1] + p[2]);
+    if (seeds.empty()) lo = hi = centre;
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], centre[a]), hi[a] = std::max(hi[a], centre[a]);
+    seeds.push_back({centre, kRegularCircumradiusPerEdge * edge});
+  }
+  return std::make_unique<SizeField>(seeds, lo, hi, rate);
+}
+
 template <class Tag>
-void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes, const Grading& grading,
+void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes, Grading& grading,
                const std::vector<std::size_t>& patch_of_cgal, const Point& offset,
                const std::function<void()>& install_locator, MeshResult& result) {
   using Tr = TriangulationOf<Tag>;
@@ -1146,10 +1168,6 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   using Criteria = CGAL::Mesh_criteria_3<Tr>;
   const MeshOptions& options = run.options;
 
-  const Criteria criteria(typename Criteria::Edge_criteria(EdgeSize{&sizes}),
-                          typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes},
-                                                            FacetDistance{&sizes}),
-                          typename Criteria::Cell_criteria(options.radius_edge, CellSize{&sizes, &grading}));
   // On the heap, so that another thread can free it (below).
   auto c3t3_owner = std::make_unique<C3t3>();
   C3t3& c3t3 = *c3t3_owner;
@@ -1168,6 +1186,20 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
                            &run.stop);
     protect(true);
   }
+  // After CGAL's own ball placement, a radius-edge bound under 3 let CGAL 5.5
+  // leave surface triangles with a vertex off the surface (measured on the
+  // faulted model, one thread: 2.2 away at 2.5, 2.7 at 2, none at 3; with
+  // our placement none): there the bound is 3.
+  constexpr double kRadiusEdgeAfterCgalPlacement = 3;
+  const double radius_edge =
+      placement.placed ? options.radius_edge : std::max(options.radius_edge, kRadiusEdgeAfterCgalPlacement);
+  if (radius_edge != options.radius_edge && run.note)
+    run.note("refinement: radius-edge bound " + format_number(radius_edge) + " after CGAL's ball placement (not " +
+             format_number(options.radius_edge) + ")");
+  const Criteria criteria(typename Criteria::Edge_criteria(EdgeSize{&sizes}),
+                          typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes},
+                                                            FacetDistance{&sizes}),
+                          typename Criteria::Cell_criteria(radius_edge, CellSize{&sizes, &grading}));
   if (run.note) {
     if (!placement.placed)
       run.note(std::string("protection: balls placed by CGAL, one by one") +
@@ -1202,10 +1234,27 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   mesh_options.maximal_number_of_vertices = options.max_vertices;
   mesh_options.pointer_to_error_code = &error;
   mesh_options.pointer_to_stop_atomic_boolean = &run.stop;
-  CGAL::refine_mesh_3(c3t3, domain, criteria, CGAL::parameters::no_exude(), CGAL::parameters::no_perturb(),
-                      CGAL::parameters::no_odt(), CGAL::parameters::no_lloyd(), CGAL::parameters::no_reset_c3t3(),
-                      mesh_options);
-  check_guards(run, error, "refinement");
+  auto refine = [&](const Criteria& with) {
+    CGAL::refine_mesh_3(c3t3, domain, with, CGAL::parameters::no_exude(), CGAL::parameters::no_perturb(),
+                        CGAL::parameters::no_odt(), CGAL::parameters::no_lloyd(), CGAL::parameters::no_reset_c3t3(),
+                        mesh_options);
+    check_guards(run, error, "refinement");
+  };
+  // With --grade, two refinements: the surfaces alone (cells unbounded),
+  // then everything with the cells graded from the surface triangles made.
+  // (Measured on RING A1, radius-edge 2, two threads: --grade 0.4 gave 79k
+  // tetrahedra at radius ratio p5 0.58, median 0.78; a field planned before
+  // meshing from the facet sizes and protecting balls, in one refinement,
+  // 63k at 0.51 / 0.74 with --grade 0.3: it misses the smaller triangles of
+  // curved surfaces. The second refinement's rescan costs about a second on
+  // A1.)
+  if (grading.rate > 0) {
+    refine(Criteria(typename Criteria::Edge_criteria(EdgeSize{&sizes}),
+                    typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes}, FacetDistance{&sizes}),
+                    typename Criteria::Cell_criteria(0, 0.0)));
+    grading.field = surface_size_field(c3t3, grading.rate);
+  }
+  refine(criteria);
   record_phase(result, c3t3, "refinement", start, run);
 
   // 3. Optimisers, in CGAL's order, each within its own limit and the budget.
@@ -1378,14 +1427,6 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
 
   Grading grading;
   grading.rate = run.options.grade;
-  grading.index = &run.index;
-  grading.offset = offset;
-  grading.part_facet_size.resize(run.complex.surfaces.size());
-  for (std::size_t p = 0; p < run.patches.size(); ++p) {
-    auto& parts = grading.part_facet_size[run.patches[p].surface];
-    if (parts.size() <= run.patches[p].part) parts.resize(run.patches[p].part + 1, sizes.fallback);
-    parts[run.patches[p].part] = run.plan.patch_facet_size[p];
-  }
 
 #ifdef CGAL_LINKED_WITH_TBB
   if (threads > 1) {

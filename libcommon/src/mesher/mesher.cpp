@@ -299,7 +299,10 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     throw Error("--grade", "must be 0 (no grading) or a positive rate, such as 0.3");
   if (!(options.improvement.target_angle > 0 && options.improvement.target_angle < 70))
     throw Error("--improve-angle", "must be between 0 and 70 degrees (a regular tetrahedron has 70.5), such as 12");
+  if (!(options.improvement.max_angle > 70.6 && options.improvement.max_angle < 180))
+    throw Error("--improve-max-angle", "must be between 70.6 and 180 degrees (a regular tetrahedron has 70.5), such as 160");
   if (options.improvement.max_passes < 0) throw Error("--improve-passes", "must be 0 or more");
+  if (options.improvement.smoothing_sweeps < 0) throw Error("--smooth", "must be 0 (no bulk smoothing) or more sweeps");
   for (const auto& [phase, limit] : options.phase_time_limits) {
     if (std::find(kBudgetedPhases.begin(), kBudgetedPhases.end(), phase) == kBudgetedPhases.end())
       throw Error("--time-limit " + phase, "no such phase; the phases with a time limit are protection and "
@@ -406,7 +409,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
                       " edge removals, " + flats + std::to_string(r.face_flips) + " face flips, " +
                       std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) +
                       " contractions, " + std::to_string(r.edge_splits) + " splits, " + std::to_string(r.passes) +
-                      " passes)";
+                      " passes; bulk: " + std::to_string(r.bulk_moves) + " moves in " + std::to_string(r.bulk_sweeps) +
+                      " sweeps)";
       report(progress, "improve", 1.0, phase.outcome);
       if (note) note("improve: " + phase.outcome);
       result.phases.push_back(std::move(phase));
