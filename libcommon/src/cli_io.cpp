@@ -10,6 +10,7 @@ void ModelInputOptions::add_to(CLI::App& app, const std::string& help) {
                  "Format of the inputs when their names do not tell: auto, gtc, ts, ml, off, obj, stl, ply, vtp, vtk")
       ->default_val("auto");
   app.add_option("--max-elements", max_elements, "Refuse inputs with more vertices or triangles than this")
+      ->check(cli::count_at_least(1))
       ->default_val(max_elements);
 }
 

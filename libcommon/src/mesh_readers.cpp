@@ -143,7 +143,7 @@ class GmshReader {
     if (n < 0) reader_.fail(std::string(what) + " is negative");
     if (static_cast<unsigned long long>(n) > options_.max_elements)
       reader_.fail(std::string(what) + " " + std::to_string(n) + " exceeds the limit of " +
-                   std::to_string(options_.max_elements) + " (is the file corrupt?)");
+                   std::to_string(options_.max_elements) + " (--max-elements; is the file corrupt?)");
     return static_cast<std::size_t>(n);
   }
   void end_of(const std::string& section) {

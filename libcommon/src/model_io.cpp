@@ -225,7 +225,7 @@ class ComplexParser {
     if (n < 0) reader_.fail(std::string(keyword) + " count is negative");
     if (static_cast<unsigned long long>(n) > options_.max_elements)
       reader_.fail(std::string(keyword) + " count " + std::to_string(n) + " exceeds the limit of " +
-                   std::to_string(options_.max_elements));
+                   std::to_string(options_.max_elements) + " (--max-elements)");
     return static_cast<std::size_t>(n);
   }
 

@@ -89,7 +89,7 @@ void read_elements(MeditTokens& tokens, const char* section, std::size_t vertex_
   if (count < 0) tokens.reader().fail(std::string(section) + " count is negative");
   if (static_cast<unsigned long long>(count) > max_elements)
     tokens.reader().fail(std::string(section) + " count " + std::to_string(count) + " exceeds the limit of " +
-                         std::to_string(max_elements));
+                         std::to_string(max_elements) + " (--max-elements)");
   const std::size_t n = static_cast<std::size_t>(count);
   elements.reserve(elements.size() + std::min<std::size_t>(n, 1u << 20));
   for (std::size_t i = 0; i < n; ++i) {
@@ -149,7 +149,7 @@ TetMesh read_medit(std::istream& in, const std::string& label, const MeshReadOpt
       if (count < 0) tokens.reader().fail("Vertices count is negative");
       if (static_cast<unsigned long long>(count) > options.max_elements)
         tokens.reader().fail("Vertices count " + std::to_string(count) + " exceeds the limit of " +
-                             std::to_string(options.max_elements));
+                             std::to_string(options.max_elements) + " (--max-elements)");
       if (!mesh.vertices.empty()) tokens.reader().fail("a second Vertices section");
       const std::size_t n = static_cast<std::size_t>(count);
       mesh.vertices.reserve(std::min<std::size_t>(n, 1u << 20));

@@ -3,9 +3,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <new>
+#include <sstream>
 
 #include "geotet/atomic_output.hpp"
 
@@ -72,6 +76,45 @@ void check_pipe_input(const std::string& label, bool empty) {
   struct stat st {};
   if (::fstat(STDIN_FILENO, &st) == 0 && S_ISFIFO(st.st_mode)) throw UpstreamFailed();
 }
+
+namespace cli {
+
+namespace {
+std::string shortest_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+}  // namespace
+
+CLI::Validator number_in(double lo, double hi) {
+  const std::string expected = std::isinf(hi) ? "a number of " + shortest_number(lo) + " or more"
+                                              : "a number from " + shortest_number(lo) + " to " + shortest_number(hi);
+  return CLI::Validator(
+      [lo, hi, expected](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < lo || v > hi)
+          return "expected " + expected + ", got '" + text + "'";
+        return "";
+      },
+      "");
+}
+
+CLI::Validator count_at_least(unsigned long long lo) {
+  return CLI::Validator(
+      [lo](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        errno = 0;
+        const unsigned long long v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+        if (!digits || errno == ERANGE || v < lo)
+          return "expected a whole number of " + std::to_string(lo) + " or more, got '" + text + "'";
+        return "";
+      },
+      "");
+}
+
+}  // namespace cli
 
 int Tool::run(int argc, char** argv, const std::function<int()>& body) {
   install_interrupt_handlers();

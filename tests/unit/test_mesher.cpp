@@ -387,8 +387,54 @@ TEST(MesherSizing, PerStratumAndPerSurfaceSizes) {
   o.surface_facet_distances["nonesuch"] = 1;
   EXPECT_THROW(plan_sizes(complex, o, {}), RejectedError);
   o.surface_facet_distances.clear();
-  o.cell_size = -1;
-  EXPECT_THROW(plan_sizes(complex, o, {}), RejectedError);
+  // An option's bad value is a usage error (exit 2, the same as a word would
+  // be), naming the option: negative, far larger than the model, or so small
+  // that the mesh could never be finished.
+  for (double bad : {-1.0, 1e300, 1e-300}) {
+    o.cell_size = bad;
+    try {
+      plan_sizes(complex, o, {});
+      ADD_FAILURE() << "--cell-size " << bad << " was accepted";
+    } catch (const RejectedError&) {
+      ADD_FAILURE() << "--cell-size " << bad << ": a rejected input, not a usage error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.status(), kExitFailure);
+      EXPECT_NE(e.formatted().find("--cell-size"), std::string::npos) << e.formatted();
+    }
+  }
+  o.cell_size.reset();
+  o.facet_distance = 1e-300;
+  EXPECT_THROW(plan_sizes(complex, o, {}), Error);
+}
+
+// The ranges of check_mesh_options: where CGAL is known to end, and numbers.
+TEST(MesherGuards, OptionValuesOutOfRangeAreUsageErrors) {
+  const std::vector<std::pair<std::string, std::function<void(MeshOptions&)>>> cases{
+      {"--radius-edge", [](MeshOptions& o) { o.radius_edge = 1.5; }},
+      {"--radius-edge", [](MeshOptions& o) { o.radius_edge = std::nan(""); }},
+      {"--facet-angle", [](MeshOptions& o) { o.facet_angle = 35; }},
+      {"--feature-angle", [](MeshOptions& o) { o.feature_angle = -1; }},
+      {"--grade", [](MeshOptions& o) { o.grade = 1e300; }},
+      {"--odt-time", [](MeshOptions& o) { o.odt.time_limit = -1; }},
+      {"--exude-bound", [](MeshOptions& o) { o.exude.sliver_bound = 90; }},
+      {"--lloyd-iterations", [](MeshOptions& o) { o.lloyd.max_iterations = -1; }},
+      {"--time-limit", [](MeshOptions& o) { o.time_limit = 1e300; }},
+      {"--time-limit refinement", [](MeshOptions& o) { o.phase_time_limits["refinement"] = -2; }},
+      {"--edge-min-size", [](MeshOptions& o) { o.edge_min_size = std::numeric_limits<double>::infinity(); }},
+      {"--threads", [](MeshOptions& o) { o.threads = -1; }},
+  };
+  check_mesh_options(MeshOptions{});  // the defaults pass
+  for (const auto& [option, set] : cases) {
+    MeshOptions o;
+    set(o);
+    try {
+      check_mesh_options(o);
+      ADD_FAILURE() << option << ": accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.status(), kExitFailure) << option;
+      EXPECT_EQ(e.formatted().rfind(option + ": ", 0), 0u) << option << ": " << e.formatted();
+    }
+  }
 }
 
 TEST(MesherGuards, UnlabelledPartsAreRejected) {

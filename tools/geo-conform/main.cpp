@@ -10,23 +10,6 @@
 #include "geotet/model_io.hpp"
 #include "geotet/tool.hpp"
 
-namespace {
-
-// A distance option: a finite number, zero or more.
-CLI::Validator distance_check() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0)
-          return "expected a finite distance of 0 or more, got '" + text + "'";
-        return "";
-      },
-      "D");
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   geotet::Tool tool("geo-conform",
                     "Make a modeller's surfaces a valid surface complex: box, clip, extend, intersect, trim and clean, "
@@ -50,7 +33,7 @@ int main(int argc, char** argv) {
                  "it is cut away")
       ->type_name("NAME");
   const auto add_distance = [&](const char* name, double& value, const char* help, const char* type = "D") {
-    app.add_option(name, value, help)->type_name(type)->check(distance_check());
+    app.add_option(name, value, help)->type_name(type)->check(geotet::cli::number_in(0, HUGE_VAL));
   };
   add_distance("--extend", options.extend,
                "Extend free borders that stop within D of a wall or of another surface (default: 3 percent of the "

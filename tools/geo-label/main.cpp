@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   tool.app()
       .add_option("--seed-clearance", options.seed_clearance,
                   "Smallest distance from a seed to a surface, relative to the model's diagonal")
+      ->check(geotet::cli::number_in(0, 1))
       ->default_val(options.seed_clearance);
   return tool.run(argc, argv, [&] {
     if (!seeds_file.empty()) options.seeds = geotet::read_seeds_file(seeds_file);

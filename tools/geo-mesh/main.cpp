@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", o.threads, "Threads (0: all cores; 1: sequential, the same output every run; two are about 1.9x faster than one, their output differs run to run)")
       ->default_val(o.threads);
   app.add_option("--max-vertices", o.max_vertices, "Stop (and write nothing) past this many vertices (0: no limit)")
+      ->check(geotet::cli::count_at_least(0))
       ->default_val(o.max_vertices);
   std::vector<std::string> time_limits;
   repeatable(app.add_option("--time-limit", time_limits,
@@ -156,6 +157,7 @@ int main(int argc, char** argv) {
     o.edge_size = edge_size;
     o.edge_min_size = edge_min_size;
     if (paper) o.odt.enabled = o.lloyd.enabled = o.perturb.enabled = o.exude.enabled = true;
+    geotet::check_mesh_options(o);  // before any work: a usage error names the option
     if (o.time_limit > 0) {
       const double grace = std::max(30.0, o.time_limit / 4);
       std::thread([&, grace, limit = o.time_limit] {

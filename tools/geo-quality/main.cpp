@@ -1,6 +1,7 @@
 // geo-quality: element quality of a tetrahedral mesh, gates for make and CI,
 // and the mesh's fidelity to the labelled model it came from.
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -56,13 +57,14 @@ int main(int argc, char** argv) {
                                        "and distances per stratum");
   app.add_option("--max-volume-error", fidelity.max_volume_error,
                  "With --against: largest relative volume error of a stratum")
-      ->check(CLI::NonNegativeNumber)
+      ->check(geotet::cli::number_in(0, HUGE_VAL))
       ->default_val(0.01);
   app.add_option("--max-distance", fidelity.max_distance,
                  "With --against: largest distance of a boundary vertex to the model, relative to its bounding-box diagonal")
-      ->check(CLI::NonNegativeNumber)
+      ->check(geotet::cli::number_in(0, HUGE_VAL))
       ->default_val(0.01);
   app.add_option("--max-elements", max_elements, "Refuse meshes with more vertices or elements than this")
+      ->check(geotet::cli::count_at_least(1))
       ->default_val(max_elements);
   return tool.run(argc, argv, [&] {
     const std::vector<geotet::Requirement> requirements = geotet::parse_requirements(requires_);

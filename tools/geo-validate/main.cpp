@@ -1,4 +1,5 @@
 // geo-validate: is the model a valid surface complex? The gate in front of the mesher.
+#include <cmath>
 #include <iostream>
 #include <limits>
 
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
   auto* listed = app.add_option("--max-listed", max_listed,
                                 "Problems listed per check (text default 10; JSON lists all unless this is given)")
                      ->type_name("N")
-                     ->check(CLI::NonNegativeNumber);
+                     ->check(geotet::cli::count_at_least(0));
   app.add_option("--write-problems", problems_file,
                  "Write the offending triangles, edges and vertices to FILE (.vtp with a 'check' cell field, or .obj "
                  "with a group per check)")
@@ -43,27 +44,27 @@ int main(int argc, char** argv) {
                  "Near gaps: free-border vertices closer than this fraction of the bounding-box diagonal to another "
                  "surface")
       ->type_name("R")
-      ->check(CLI::NonNegativeNumber)
+      ->check(geotet::cli::number_in(0, 1))
       ->default_val(options.gap_tolerance);
   app.add_option("--short-edge-ratio", options.short_edge_ratio, "Short edges: shorter than this fraction of the median edge")
       ->type_name("R")
-      ->check(CLI::NonNegativeNumber)
+      ->check(geotet::cli::number_in(0, 1))
       ->default_val(options.short_edge_ratio);
   app.add_option("--tangent-angle", options.tangent_angle,
                  "Near-tangent junctions: two surfaces meeting at an edge at less than this dihedral angle (degrees)")
       ->type_name("DEGREES")
-      ->check(CLI::Range(0.0, 180.0))
+      ->check(geotet::cli::number_in(0, 180))
       ->default_val(options.tangent_angle);
   app.add_option("--corner-angle", options.corner_angle,
                  "Feature corners: feature curves meeting at a vertex at less than this angle (degrees)")
       ->type_name("DEGREES")
-      ->check(CLI::Range(0.0, 180.0))
+      ->check(geotet::cli::number_in(0, 180))
       ->default_val(options.corner_angle);
   app.add_option("--curve-distance", options.curve_distance,
                  "Close curves: feature curves that do not meet at a corner and come closer than this (0: half the "
                  "median edge length)")
       ->type_name("D")
-      ->check(CLI::NonNegativeNumber)
+      ->check(geotet::cli::number_in(0, HUGE_VAL))
       ->default_val(options.curve_distance);
   return tool.run(argc, argv, [&] {
     const geotet::SurfaceComplex complex = input.read(tool);

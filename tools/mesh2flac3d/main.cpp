@@ -19,10 +19,11 @@ int main(int argc, char** argv) {
       .add_option("--break-angle", options.break_angle_deg,
                    "Degrees: skin faces whose normals turn by more than this across an edge start a new side")
       ->default_val(45.0)
-      ->check(CLI::Range(0.0, 180.0));
+      ->check(geotet::cli::number_in(0, 180));
   tool.app().add_flag("--legacy", options.legacy, "Write the FLAC3D 5 .flac3d format (zones and zone groups; no faces)");
   tool.app()
       .add_option("--max-elements", read_options.max_elements, "Refuse inputs that declare more vertices or elements")
+      ->check(geotet::cli::count_at_least(1))
       ->default_val(read_options.max_elements);
   return tool.run(argc, argv, [&] {
     geotet::MeshReadReport report;

@@ -44,9 +44,10 @@ int main(int argc, char** argv) {
   tool.app()
       .add_option("--break-angle", break_angle, "Degrees: for --surfaces of a mesh without triangles, where skin sides break")
       ->default_val(45.0)
-      ->check(CLI::Range(0.0, 180.0));
+      ->check(geotet::cli::number_in(0, 180));
   tool.app()
       .add_option("--max-elements", read_options.max_elements, "Refuse inputs that declare more vertices or elements")
+      ->check(geotet::cli::count_at_least(1))
       ->default_val(read_options.max_elements);
   return tool.run(argc, argv, [&] {
     if (is_stdout_name(output) || is_stdout_name(surfaces))

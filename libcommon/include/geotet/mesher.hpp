@@ -269,6 +269,16 @@ struct MeshResult {
   double seconds = 0;
 };
 
+// The longest time limit taken (seconds; about 30 years): past it a limit is a typo.
+constexpr double kLongestTimeLimit = 1e9;
+// Throws Error (a usage error, exit 2) naming the option whose value is out
+// of its range: the ranges where CGAL's refinement is known to end (facet
+// angle at most 30 degrees, radius-edge bound at least 2), positive finite
+// sizes, angles in degrees, limits of 0 (none) or more. The sizes against the
+// model are checked by plan_sizes. mesh_complex calls it first; geo-mesh
+// before it reads its input.
+void check_mesh_options(const MeshOptions& options);
+
 // Meshes the complex. Warnings (refined sizes, a stratum whose mesh volume is
 // off by more than 1 percent) go to `warn` as they happen; detail to `note`.
 // Throws RejectedError when the input cannot be meshed or a guard stops the

@@ -52,4 +52,15 @@ class Tool {
 // "geo-mesh (GeoTet) 0.1.0"
 std::string version_string(const std::string& tool_name);
 
+// Checks of option values for every tool, before any work: CLI11's own Range
+// and NonNegativeNumber let 'nan' through and read '-1' into an unsigned
+// option as a huge number. A failed check is a usage error (exit 2) naming
+// the option, the value and what was expected.
+namespace cli {
+// A finite number from lo to hi (hi infinite: no upper bound).
+CLI::Validator number_in(double lo, double hi);
+// A whole number, written without a sign, of at least lo.
+CLI::Validator count_at_least(unsigned long long lo);
+}  // namespace cli
+
 }  // namespace geotet

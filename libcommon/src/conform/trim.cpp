@@ -37,7 +37,11 @@ void remove_triangles(const Work& work, Sheet& sheet, double& area, Drop drop) {
 // query radius: only a segment in the 27 cells around a point can be nearer.
 class SegmentGrid {
  public:
-  SegmentGrid(const std::vector<Point>& vertices, double radius) : vertices_(vertices), cell_(radius) {}
+  // Cells of at least the radius, so that the 27 around a point hold every
+  // segment within it; and at least `cell`, so that a radius far below the
+  // segments' length (--trim 1e-300) does not spread one over countless cells.
+  SegmentGrid(const std::vector<Point>& vertices, double radius, double cell)
+      : vertices_(vertices), radius_(radius), cell_(std::max(radius, cell)) {}
   void add(std::uint32_t a, std::uint32_t b) {
     const std::size_t id = segments_.size();
     segments_.push_back({a, b});
@@ -57,7 +61,7 @@ class SegmentGrid {
           if (it == cells_.end()) continue;
           for (std::size_t s : it->second) best = std::min(best, segment_distance(p, segments_[s]));
         }
-    return best < cell_ ? best : std::numeric_limits<double>::infinity();
+    return best < radius_ ? best : std::numeric_limits<double>::infinity();
   }
 
  private:
@@ -81,7 +85,7 @@ class SegmentGrid {
     return distance(p, a + t * ab);
   }
   const std::vector<Point>& vertices_;
-  double cell_;
+  double radius_, cell_;
   std::vector<std::array<std::uint32_t, 2>> segments_;
   std::unordered_map<Key, std::vector<std::size_t>, KeyHash> cells_;
 };
@@ -244,15 +248,15 @@ void trim(Work& work, double trim_distance, std::vector<SurfaceChanges>& changes
     for (std::uint32_t root : order) {
       const std::vector<std::uint32_t>& piece = members[root];
       bool free = false;
-      SegmentGrid grid(work.vertices, trim_distance);
       std::size_t contacts = 0;
+      double contact_length = 0;
       for (std::uint32_t t : piece) {
         free = free || has_free[t];
-        for (const auto& e : contact[t]) {
-          grid.add(e[0], e[1]);
-          ++contacts;
-        }
+        for (const auto& e : contact[t]) contact_length += distance(work.vertices[e[0]], work.vertices[e[1]]), ++contacts;
       }
+      SegmentGrid grid(work.vertices, trim_distance, contacts > 0 ? contact_length / static_cast<double>(contacts) : 0);
+      for (std::uint32_t t : piece)
+        for (const auto& e : contact[t]) grid.add(e[0], e[1]);
       if (!free || contacts == 0) continue;
       // Dangling: every vertex within the trim distance of where it meets the others.
       double reach = 0;

@@ -42,7 +42,7 @@ std::size_t checked_count(const Location& at, long long count, const std::string
   if (count < 0) at.fail(what + " count " + std::to_string(count) + " is negative");
   if (static_cast<unsigned long long>(count) > max_elements)
     at.fail(what + " count " + std::to_string(count) + " exceeds the limit of " + std::to_string(max_elements) +
-            " (is the file corrupt?)");
+            " (--max-elements; is the file corrupt?)");
   return static_cast<std::size_t>(count);
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -289,28 +290,63 @@ std::string stop_explanation(const detail::MeshStopped& stopped, const Watchdog&
 
 }  // namespace
 
-MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& options, const ProgressCallback& progress,
-                        const MessageCallback& warn, const MessageCallback& note) {
-  const auto started = std::chrono::steady_clock::now();
-  check_meshable(complex);
-  if (options.threads < 0) throw Error("--threads", "must be 0 (all cores) or more");
-  if (!(options.time_limit >= 0)) throw Error("--time-limit", "must be 0 (none) or more seconds");
-  if (!(options.grade >= 0) || !std::isfinite(options.grade))
-    throw Error("--grade", "must be 0 (no grading) or a positive rate, such as 0.3");
+void check_mesh_options(const MeshOptions& options) {
+  // A finite number from lo to hi, or the option's error saying why.
+  auto within = [](const std::string& option, double value, double lo, double hi, const std::string& why) {
+    if (!(value >= lo && value <= hi))
+      throw Error(option, "got " + format_number(value) + ", expected " + format_number(lo) + " to " +
+                              format_number(hi) + why);
+  };
+  auto size = [](const std::string& option, double value) {
+    if (!(value > 0) || !std::isfinite(value))
+      throw Error(option, "got " + format_number(value) + ", expected a positive size");
+  };
+  if (options.cell_size) size("--cell-size", *options.cell_size);
+  for (const auto& [name, v] : options.stratum_cell_sizes) size("--cell-size " + name, v);
+  if (options.facet_size) size("--facet-size", *options.facet_size);
+  for (const auto& [name, v] : options.surface_facet_sizes) size("--facet-size " + name, v);
+  if (options.facet_distance) size("--facet-distance", *options.facet_distance);
+  for (const auto& [name, v] : options.surface_facet_distances) size("--facet-distance " + name, v);
+  if (options.edge_size) size("--edge-size", *options.edge_size);
+  if (options.edge_min_size && *options.edge_min_size != 0) size("--edge-min-size", *options.edge_min_size);
+  within("--facet-angle", options.facet_angle, 0, 30,
+         " degrees (0: no bound; CGAL's refinement is known to end only up to 30)");
+  within("--radius-edge", options.radius_edge, 2, 1000,
+         " (below 2 CGAL's refinement is not known to end; 2 is the default)");
+  within("--feature-angle", options.feature_angle, 0, 180, " degrees");
+  within("--grade", options.grade, 0, 100, " (0: no grading; 0.3 grows the cells by 30 percent of the distance)");
   if (!(options.improvement.target_angle > 0 && options.improvement.target_angle < 70))
     throw Error("--improve-angle", "must be between 0 and 70 degrees (a regular tetrahedron has 70.5), such as 12");
   if (!(options.improvement.max_angle > 70.6 && options.improvement.max_angle < 180))
     throw Error("--improve-max-angle", "must be between 70.6 and 180 degrees (a regular tetrahedron has 70.5), such as 160");
-  if (options.improvement.max_passes < 0) throw Error("--improve-passes", "must be 0 or more");
-  if (options.improvement.smoothing_sweeps < 0) throw Error("--smooth", "must be 0 (no bulk smoothing) or more sweeps");
+  within("--improve-passes", options.improvement.max_passes, 0, 1e6, "");
+  within("--smooth", options.improvement.smoothing_sweeps, 0, 1000, " sweeps (0: no bulk stage)");
+  for (const auto& [name, o] : {std::pair<const char*, const OptimiserSettings*>{"odt", &options.odt},
+                                {"lloyd", &options.lloyd}, {"perturb", &options.perturb}, {"exude", &options.exude}}) {
+    const std::string option = std::string("--") + name;
+    within(option + "-time", o->time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
+    within(option + (o == &options.odt || o == &options.lloyd ? "-iterations" : "-steps"), o->max_iterations, 0,
+           std::numeric_limits<int>::max(), "");
+    if (o == &options.perturb || o == &options.exude)
+      within(option + "-bound", o->sliver_bound, 0, 70, " degrees (a regular tetrahedron has 70.5)");
+  }
+  within("--threads", options.threads, 0, 4096, " (0: all cores)");
+  within("--time-limit", options.time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
   for (const auto& [phase, limit] : options.phase_time_limits) {
     if (std::find(kBudgetedPhases.begin(), kBudgetedPhases.end(), phase) == kBudgetedPhases.end())
       throw Error("--time-limit " + phase, "no such phase; the phases with a time limit are protection and "
                                            "refinement (the optimisers have --odt-time and the like)");
-    if (!(limit >= 0)) throw Error("--time-limit " + phase, "must be 0 (none) or more seconds");
+    within("--time-limit " + phase, limit, 0, kLongestTimeLimit, " seconds (0: none)");
   }
-  if (!(options.max_memory >= 0 || options.max_memory == -1) || std::isnan(options.max_memory))
+  if (!(options.max_memory >= 0 || options.max_memory == -1) || !std::isfinite(options.max_memory))
     throw Error("--max-memory", "must be 0 (none) or a size such as 4G");
+}
+
+MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& options, const ProgressCallback& progress,
+                        const MessageCallback& warn, const MessageCallback& note) {
+  const auto started = std::chrono::steady_clock::now();
+  check_meshable(complex);
+  check_mesh_options(options);
 
   // --threads bounds every parallel loop of the run, ours and CGAL's.
   const int threads = detail::thread_count(options);

@@ -49,9 +49,39 @@ std::string stratum_label(const SurfaceComplex& complex, int id) {
   return "stratum " + std::to_string(id);
 }
 
+// An option's value is a usage error (exit 2) naming it; a size in the input
+// (a stratum's SIZE) a rejected input.
 void check_size(const std::string& what, double v) {
-  if (!(v > 0) || !std::isfinite(v))
+  if (!(v > 0) || !std::isfinite(v)) {
+    if (what.rfind("--", 0) == 0) throw Error(what, "must be a positive number, got " + format_number(v));
     throw RejectedError("", what + " must be a positive number, got " + format_number(v));
+  }
+}
+
+// A size (or, with `distance`, a facet distance) against the model: not so
+// large that it means nothing, not so small that the mesh could never fit in
+// --max-vertices (estimated as the bounding box over cubes of that size; a
+// facet distance only below a billionth of the diagonal, where CGAL's squared
+// distances lose their digits).
+constexpr double kLargestSizePerDiagonal = 1e6;
+constexpr double kSmallestDistancePerDiagonal = 1e-9;
+constexpr double kCubesPerVertexAllowed = 100;
+void check_scale(const std::string& what, double v, double diagonal, double box_volume, std::size_t max_vertices,
+                 bool distance = false) {
+  const std::string model = " (the model's diagonal is " + format_number(diagonal) + ")";
+  if (v > kLargestSizePerDiagonal * diagonal)
+    throw Error(what, format_number(v) + " is more than a million times the model's size" + model);
+  if (distance) {
+    if (v < kSmallestDistancePerDiagonal * diagonal)
+      throw Error(what, format_number(v) + " is below a billionth of the model's size" + model);
+    return;
+  }
+  const double limit = max_vertices > 0 ? static_cast<double>(max_vertices) : 1e12;
+  const double cubes = box_volume / (v * v * v);
+  if (box_volume > 0 && !(cubes <= kCubesPerVertexAllowed * limit))
+    throw Error(what, format_number(v) + " would make some " + format_number(cubes) +
+                          " cells in the model's box, far past --max-vertices " + format_number(limit) +
+                          model + ": ask for a larger size");
 }
 
 // Stratum id for a key that is a subdomain name or id.
@@ -247,6 +277,22 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
   const int n = max_subdomain_id(complex);
   thickness.resize(static_cast<std::size_t>(n) + 1);
   plan.thickness = std::move(thickness);
+  {
+    double box_volume = 1;
+    for (int k = 0; k < 3; ++k) box_volume *= std::max(hi[k] - lo[k], plan.diagonal * 1e-3);
+    auto scale = [&](const std::string& what, double v, bool distance = false) {
+      check_size(what, v);
+      check_scale(what, v, plan.diagonal, box_volume, options.max_vertices, distance);
+    };
+    if (options.cell_size) scale("--cell-size", *options.cell_size);
+    for (const auto& [key, v] : options.stratum_cell_sizes) scale("--cell-size " + key, v);
+    if (options.facet_size) scale("--facet-size", *options.facet_size);
+    for (const auto& [key, v] : options.surface_facet_sizes) scale("--facet-size " + key, v);
+    if (options.facet_distance) scale("--facet-distance", *options.facet_distance, true);
+    for (const auto& [key, v] : options.surface_facet_distances) scale("--facet-distance " + key, v, true);
+    if (options.edge_size) scale("--edge-size", *options.edge_size);
+    if (options.edge_min_size && *options.edge_min_size > 0) scale("--edge-min-size", *options.edge_min_size);
+  }
 
   // Cells: --cell-size S, then the complex's SIZE, then --cell-size NAME=S.
   if (options.cell_size) check_size("--cell-size", *options.cell_size);
