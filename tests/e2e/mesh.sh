@@ -82,6 +82,11 @@ for bad in "--grade -1" "--improve-angle 0" "--improve-angle 80" "--improve-pass
   no_leftovers bad.mesh
 done
 
+# A memory budget below what the process holds before meshing is named as such.
+run 2 geo-mesh --max-memory 1K --cell-size 12 "$TESTDATA/layercake.gtc" -o small-budget.mesh
+expect_in err "geo-mesh: error: --max-memory: 0.0009766 MB is below the "
+no_leftovers small-budget.mesh
+
 # Paper-like sizes on the faulted model: the thin layers' rule says what it refines.
 run 0 geo-mesh -v --threads 1 --cell-size 20 --facet-distance 2 "$TESTDATA/faulted.gtc" -o faulted.mesh
 expect_in err "stratum 'thin1' (2) is 2 thick"

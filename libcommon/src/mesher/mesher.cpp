@@ -347,6 +347,12 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   const auto started = std::chrono::steady_clock::now();
   check_meshable(complex);
   check_mesh_options(options);
+  // A memory budget under what the process holds already (the model read,
+  // the libraries loaded) is a budget no run fits, not a mesh too large.
+  if (const double budget = memory_budget(options.max_memory), held = resident_bytes(); budget > 0 && held >= budget)
+    throw Error("--max-memory", format_number(budget / (1024 * 1024)) + " MB is below the " +
+                                    format_number(held / (1024 * 1024)) +
+                                    " MB geo-mesh holds before meshing (the model read); ask for much more, such as 4G");
 
   // --threads bounds every parallel loop of the run, ours and CGAL's.
   const int threads = detail::thread_count(options);
