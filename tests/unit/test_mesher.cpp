@@ -482,8 +482,20 @@ TEST(MesherGuards, PhaseTimeAndMemoryBudgetsStopWithTheirPhase) {
   std::string m = stop_message(o);
   EXPECT_NE(m.find("stopped during refinement: it ran past its time limit of 0.05 s (--time-limit refinement=0.05)"),
             std::string::npos) << m;
+  // One byte is below what the process holds already: named as such, before meshing.
   o = quick_options(0.02);
-  o.max_memory = 1;  // one byte: whatever phase is running stops
+  o.max_memory = 1;
+  try {
+    mesh_complex(complex, o);
+    ADD_FAILURE() << "a one-byte memory budget was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.formatted().rfind("--max-memory: ", 0), 0u) << e.formatted();
+    EXPECT_NE(e.formatted().find("is below the"), std::string::npos) << e.formatted();
+  }
+  // 30 MB above what it holds now: the refinement at 0.02 passes it and stops.
+  double pages = 0, resident_pages = 0;
+  std::ifstream("/proc/self/statm") >> pages >> resident_pages;
+  o.max_memory = resident_pages * static_cast<double>(sysconf(_SC_PAGESIZE)) + 30e6;
   m = stop_message(o);
   EXPECT_NE(m.find("memory use passed"), std::string::npos) << m;
   EXPECT_NE(m.find("nothing was written"), std::string::npos) << m;

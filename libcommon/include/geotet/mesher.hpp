@@ -6,6 +6,7 @@
 // another (src/mesher/surface_index.cpp).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <functional>
@@ -141,6 +142,8 @@ class SurfaceIndex {
   std::optional<Hit> first_hit(const Point& origin, const Point& direction, std::size_t skip = npos) const;
   // Closest point of the surfaces to p.
   Hit closest(const Point& p) const;
+  // The corners of triangle i (triangles() order).
+  std::array<Point, 3> corners(std::size_t i) const;
   // The subdomain containing p, decided by the side of the first triangle a
   // ray from p hits (and the pairs): 0 outside the model, -1 when undecided
   // (p on a surface, or a triangle with unknown sides).

@@ -268,6 +268,7 @@ class Improver {
     axis_.assign(n, Point{0, 0, 0});
     surface_.assign(n, 0);
     part_.assign(n, 0);
+    on_triangle_.assign(n, 0);
     // Faces of the mesh that are on a surface, or on its boundary or an
     // interface without a surface triangle (kept fixed, to be safe).
     surface_faces_.reserve(mesh_.triangles.size());
@@ -361,10 +362,12 @@ class Improver {
         freedom_[v] = Freedom::plane, axis_[v] = unit(n0);
       } else if (surfaces_) {
         // It stays on the part of the input surface it is on now.
-        const TriangleRef& on = surfaces_->triangles()[surfaces_->closest(points_[v]).triangle];
+        const std::size_t near = surfaces_->closest(points_[v]).triangle;
+        const TriangleRef& on = surfaces_->triangles()[near];
         if (static_cast<int>(on.surface) + 1 == ref) {
           freedom_[v] = Freedom::curved, axis_[v] = unit(normal);
           surface_[v] = ref, part_[v] = on.part;
+          on_triangle_[v] = static_cast<std::uint32_t>(near);
         } else {
           freedom_[v] = Freedom::fixed;
         }
@@ -428,11 +431,24 @@ class Improver {
   // sheet of the surface, not the surface's curvature.
   bool place(std::uint32_t v, Point& p) const {
     if (freedom_[v] != Freedom::curved) return true;
+    // First onto the input triangle the vertex was last placed on: where the
+    // point lands inside it, that is the surface there (a closest-point query
+    // of the whole surface took a quarter of RING A5's run, most of it here).
+    {
+      const std::array<Point, 3> t = surfaces_->corners(on_triangle_[v]);
+      const ClosestPoint c = closest_point_on_triangle(p, t[0], t[1], t[2]);
+      if (c.feature == ClosestFeature::face) {
+        if (std::sqrt(c.squared_distance) > kMaxProjection * distance(p, points_[v])) return false;
+        p = c.point;
+        return true;
+      }
+    }
     const SurfaceIndex::Hit hit = surfaces_->closest(p);
     const TriangleRef& on = surfaces_->triangles()[hit.triangle];
     if (static_cast<int>(on.surface) + 1 != surface_[v] || on.part != part_[v]) return false;
     if (hit.distance > kMaxProjection * distance(p, points_[v])) return false;
     p = hit.point;
+    on_triangle_[v] = static_cast<std::uint32_t>(hit.triangle);  // v's own slot: safe from v's task
     return true;
   }
 
@@ -945,6 +961,7 @@ class Improver {
     axis_.push_back(Point{0, 0, 0});
     surface_.push_back(0);
     part_.push_back(0);
+    on_triangle_.push_back(0);
     removed_.push_back(0);
     incident_.emplace_back();
     const std::size_t first_new = tets_.size();
@@ -965,6 +982,7 @@ class Improver {
     }
     tets_.resize(first_new), refs_.resize(first_new), alive_.resize(first_new), quality_.resize(first_new);
     points_.pop_back(), freedom_.pop_back(), axis_.pop_back(), surface_.pop_back(), part_.pop_back();
+    on_triangle_.pop_back();
     removed_.pop_back(), incident_.pop_back();
     return false;
   }
@@ -1013,6 +1031,7 @@ class Improver {
   std::vector<Point> axis_;
   std::vector<int> surface_;           // curved vertices: the 1-based surface they stay on,
   std::vector<std::uint32_t> part_;    // and its part
+  mutable std::vector<std::uint32_t> on_triangle_;  // curved vertices: the input triangle place() last used
   EdgeSet surface_edges_{kNoEdge};  // edges of surface triangles and feature curves
   EdgeSet curve_edges_{kNoEdge};    // edges of feature curves
   detail::FlatMap<FaceKey, std::size_t, FaceHash> surface_faces_{kNoFace};  // -> index in mesh_.triangles

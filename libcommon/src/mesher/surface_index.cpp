@@ -48,6 +48,12 @@ SurfaceIndex::Hit SurfaceIndex::closest(const Point& p) const {
   return Hit{c.triangle, c.point, std::sqrt(c.squared_distance)};
 }
 
+std::array<Point, 3> SurfaceIndex::corners(std::size_t i) const {
+  const Triangle& t = triangle_at(impl_->complex, impl_->refs[i]);
+  const auto& v = impl_->complex.vertices;
+  return {v[t[0]], v[t[1]], v[t[2]]};
+}
+
 int SurfaceIndex::locate(const Point& p) const {
   // Directions away from the axes and from each other, so that rays rarely
   // run along an edge or in a plane of an axis-aligned model.
