@@ -31,6 +31,7 @@ MODELS=${MODELS:-"faulted layercake lens hardcorner faulted_utm A1 A2"}
 [ -x "$BIN/geo-mesh" ] || { echo "no $BIN/geo-mesh; build it first" >&2; exit 2; }
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/geotet-bench-bulk.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
+. "$here/bench/lib_mesh.sh"  # tetgen_bound (its run and row are the other benches'; this one has its own)
 
 model_path() {
   case $1 in
@@ -139,12 +140,7 @@ for model in $MODELS; do
     if command -v tetgen >/dev/null && [ -e "${path%.gtc}.volumes" ] && [ -e "$WORK/$model.fixed.json" ]; then
       # TetGen's volume bound for about as many tetrahedra as ours at this size (one thread).
       tets=$(python3 -c "import json; print(json.load(open('$WORK/$model.fixed.json'))['whole_mesh']['tetrahedra'])")
-      python3 "$here/bench/tetgen_compare.py" poly "$path" "$WORK/tg.poly"
-      volume=$(awk '{ v += $2 } END { print v }' "${path%.gtc}.volumes")
-      bound=$(awk -v v="$volume" -v n="$tets" 'BEGIN { printf "%.6g", v / n }')
-      tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly" >/dev/null 2>&1
-      made=$(awk 'NR == 1 { print $1 }' "$WORK/tg.1.ele")
-      bound=$(awk -v b="$bound" -v made="$made" -v n="$tets" 'BEGIN { printf "%.6g", b * made / n }')
+      bound=$(MODEL=$path tetgen_bound "$tets")
       t0=$(date +%s.%N)
       tetgen -pq1.414AQ -a"$bound" "$WORK/tg.poly" >/dev/null 2>&1
       t1=$(date +%s.%N)
