@@ -1,5 +1,7 @@
 #include "geotet/atomic_output.hpp"
 
+#include <fcntl.h>
+#include <pthread.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -40,8 +42,7 @@ void release_slot(int slot) {
 }
 
 extern "C" void on_interrupt(int sig) {
-  for (int i = 0; i < kSlots; ++i)
-    if (g_used[i].load()) ::unlink(g_paths[i]);
+  discard_temporary_outputs();
   // Die by the signal, as the shell and make expect of an interrupted command.
   std::signal(sig, SIG_DFL);
   std::raise(sig);
@@ -57,6 +58,38 @@ std::string directory_of(const std::string& path) {
 std::string base_of(const std::string& path) {
   const auto slash = path.find_last_of('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// Blocks the interrupting signals for its lifetime, so that a temporary file
+// is never on disk without being in a slot the handler sees.
+class SignalsHeld {
+ public:
+  SignalsHeld() {
+    sigset_t held;
+    sigemptyset(&held);
+    sigaddset(&held, SIGINT);
+    sigaddset(&held, SIGTERM);
+    sigaddset(&held, SIGHUP);
+    pthread_sigmask(SIG_BLOCK, &held, &previous_);
+  }
+  ~SignalsHeld() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+
+ private:
+  sigset_t previous_;
+};
+
+// Forces a file's (or a folder's) data to the disk. The stream that wrote it
+// is closed already; a read-only descriptor is enough for fsync on Linux.
+// Returns 0 or the errno of the failure.
+int sync_to_disk(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return errno;
+  int failure = ::fsync(fd) == 0 ? 0 : errno;
+  if (failure == EINVAL) failure = 0;  // a file system that cannot sync (a pipe-like special file)
+  ::close(fd);
+  return failure;
 }
 
 }  // namespace
@@ -79,12 +112,15 @@ AtomicOutput::AtomicOutput(std::string target, bool binary) : target_(std::move(
   std::string pattern = directory_of(target_) + "/." + base_of(target_) + ".tmp.XXXXXX";
   std::vector<char> buffer(pattern.begin(), pattern.end());
   buffer.push_back('\0');
-  const int fd = ::mkstemp(buffer.data());
-  if (fd < 0)
-    throw Error(target_, std::string("cannot create a file in ") + directory_of(target_) + ": " + std::strerror(errno));
-  ::close(fd);
-  temp_path_ = buffer.data();
-  slot_ = claim_slot(temp_path_);
+  {
+    const SignalsHeld held;
+    const int fd = ::mkstemp(buffer.data());
+    if (fd < 0)
+      throw Error(target_, std::string("cannot create a file in ") + directory_of(target_) + ": " + std::strerror(errno));
+    ::close(fd);
+    temp_path_ = buffer.data();
+    slot_ = claim_slot(temp_path_);
+  }
   file_.open(temp_path_, binary ? std::ios::out | std::ios::binary | std::ios::trunc : std::ios::out | std::ios::trunc);
   if (!file_) {
     ::unlink(temp_path_.c_str());
@@ -124,10 +160,24 @@ void AtomicOutput::commit() {
   const mode_t mask = ::umask(0);
   ::umask(mask);
   ::chmod(temp_path_.c_str(), 0666 & ~mask);
-  if (std::rename(temp_path_.c_str(), target_.c_str()) != 0)
-    throw Error(target_, std::string("cannot move the finished file into place: ") + std::strerror(errno));
-  release_slot(slot_);
+  // The data on disk before the name: otherwise a power cut soon after the
+  // rename can leave the target empty (ext4 and XFS order only metadata).
+  if (const int failure = sync_to_disk(temp_path_))
+    throw Error(target_, std::string("cannot flush the file to the disk: ") + std::strerror(failure));
+  {
+    const SignalsHeld held;  // the slot is released with the rename, not after
+    if (std::rename(temp_path_.c_str(), target_.c_str()) != 0)
+      throw Error(target_, std::string("cannot move the finished file into place: ") + std::strerror(errno));
+    release_slot(slot_);
+  }
   committed_ = true;
+  // And the folder's entry, so that the new name itself survives a power cut.
+  sync_to_disk(directory_of(target_));
+}
+
+void discard_temporary_outputs() {
+  for (int i = 0; i < kSlots; ++i)
+    if (g_used[i].load()) ::unlink(g_paths[i]);
 }
 
 void install_interrupt_handlers() {

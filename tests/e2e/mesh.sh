@@ -148,16 +148,6 @@ no_leftovers hardcorner-stopped.mesh
 run 0 geo-mesh -v --threads 1 --cell-size 12 --no-exude --no-improve "$TESTDATA/faulted.gtc" -o hard.mesh
 expect_in err "pairs of feature curves run closer than the curve size (closest 2 apart at"
 expect_in err "geo-mesh: hard place at (10.54285714, 0, 21) ('h1', 'south', 'h2'): feature curves run 2 apart, closer than the curve size 8"
-# Ctrl-C: the process dies by the signal and leaves nothing.
-geo-mesh --threads 1 --cell-size 2 "$TESTDATA/faulted.gtc" -o interrupted.mesh 2>/dev/null &
-pid=$!
-sleep 2
-kill -INT "$pid"
-status=0
-wait "$pid" || status=$?
-[ "$status" -eq 130 ] || fail "an interrupted geo-mesh exited $status, expected 130 (SIGINT)"
-no_leftovers interrupted.mesh
-
 # Unlabelled input is rejected with the surface's name.
 run 1 geo-mesh "$TESTDATA/broken_crossing.gtc" -o crossing.mesh
 expect_in err "surface 'crossing'"

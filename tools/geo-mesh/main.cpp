@@ -158,6 +158,9 @@ int main(int argc, char** argv) {
     o.edge_min_size = edge_min_size;
     if (paper) o.odt.enabled = o.lloyd.enabled = o.perturb.enabled = o.exude.enabled = true;
     geotet::check_mesh_options(o);  // before any work: a usage error names the option
+    // Opened before the work, so that an output that cannot be written is
+    // known before minutes of meshing; its temporary file waits beside it.
+    geotet::AtomicOutput out(output);
     if (o.time_limit > 0) {
       const double grace = std::max(30.0, o.time_limit / 4);
       std::thread([&, grace, limit = o.time_limit] {
@@ -166,6 +169,7 @@ int main(int argc, char** argv) {
         if (writing) return;
         std::cerr << tool.name() << ": error: CGAL did not stop within " << fixed(grace, 0)
                   << " s of the time limit; nothing was written\n";
+        geotet::discard_temporary_outputs();
         std::_Exit(geotet::kExitRejected);
       }).detach();
     }
@@ -178,7 +182,6 @@ int main(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(writing_mutex);
       writing = true;
     }
-    geotet::AtomicOutput out(output);
     geotet::write_medit(out.stream(), result.mesh);
     out.commit();
 

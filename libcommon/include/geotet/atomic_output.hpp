@@ -24,7 +24,8 @@ class AtomicOutput {
   const std::string& temporary_path() const { return temp_path_; }
   bool is_stdout() const { return target_ == "-"; }
   const std::string& target() const { return target_; }
-  // Flushes, checks for write errors and renames into place. Throws Error.
+  // Flushes, checks for write errors, forces the data to the disk (fsync),
+  // renames into place and syncs the folder. Throws Error.
   void commit();
 
  private:
@@ -39,5 +40,9 @@ class AtomicOutput {
 // Installs SIGINT/SIGTERM/SIGHUP handlers that unlink every live temporary file
 // and then let the signal terminate the process, as the shell expects.
 void install_interrupt_handlers();
+
+// Unlinks every live temporary file now (async-signal-safe), for a process
+// about to end without running destructors (std::_Exit).
+void discard_temporary_outputs();
 
 }  // namespace geotet
