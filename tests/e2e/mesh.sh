@@ -1,6 +1,6 @@
 # geo-mesh end to end: output contents, standard input, byte-identical
 # sequential runs, the thin-layer rule (warning, --strict-sizes), the guards
-# (--max-vertices, --time-limit, Ctrl-C) writing nothing, unlabelled input.
+# (--max-vertices, --vertex-budget, --time-limit) writing nothing, unlabelled input.
 source "$(dirname "$0")/lib.sh"
 [ -e "$TESTDATA/layercake.gtc" ] || skip "testdata/layercake.gtc is absent"
 
@@ -118,6 +118,17 @@ expect_in err "expected a number"
 run 1 geo-mesh --threads 1 --max-vertices 300 "$TESTDATA/faulted.gtc" -o max.mesh
 expect_in err "reached --max-vertices 300"
 no_leftovers max.mesh
+# The default budget comes from the model: the faulted model's sizes call for
+# about 2,800 vertices (its mesh has 11,600), so a budget of 1 stops there.
+run 0 geo-mesh -v --threads 1 "$TESTDATA/faulted.gtc" -o budget.mesh
+expect_in err "the sizes call for about 2825 vertices; meshing stops at 282483 (--vertex-budget)"
+run 1 geo-mesh --threads 1 --vertex-budget 1 "$TESTDATA/faulted.gtc" -o budget.mesh
+expect_in err "meshing stopped during refinement: it reached 2825 vertices, its budget of 1 times the 2825 its sizes call for (--vertex-budget)"
+expect_in err "raise --vertex-budget; nothing was written"
+[ "$(cat budget.mesh | head -c 20)" = "MeshVersionFormatted" ] || fail "the finished budget.mesh was changed"
+run 1 geo-mesh --threads 1 --vertex-budget 1 --max-vertices 1000 "$TESTDATA/faulted.gtc" -o small.mesh
+expect_in err "reached --max-vertices 1000"
+no_leftovers small.mesh
 run 1 geo-mesh --threads 1 --cell-size 2 --time-limit 1 "$TESTDATA/faulted.gtc" -o slow.mesh
 expect_in err "time limit of 1 s was reached"
 no_leftovers slow.mesh

@@ -132,6 +132,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-vertices", o.max_vertices, "Stop (and write nothing) past this many vertices (0: no limit)")
       ->check(geotet::cli::count_at_least(0))
       ->default_val(o.max_vertices);
+  app.add_option("--vertex-budget", o.vertex_budget,
+                 "Stop (and write nothing) past FACTOR times the vertices the sizes call for (taken as at least "
+                 "2000; 0: no budget): catches a refinement that does not converge")
+      ->check(geotet::cli::number_in(0, 1e6))
+      ->default_val(o.vertex_budget);
   std::vector<std::string> time_limits;
   repeatable(app.add_option("--time-limit", time_limits,
                             "Stop (and write nothing) after SECONDS for the whole run, or PHASE=SECONDS for the "

@@ -99,6 +99,15 @@ struct MeshOptions {
   // same bytes run after run.
   int threads = 0;                       // 0: all cores; 1: sequential and deterministic
   std::size_t max_vertices = 10'000'000; // 0: no limit
+  // The default budget of CGAL's phases, from the model: meshing stops
+  // (nothing written) past this many times the vertices its sizes call for
+  // (expected_vertex_count, at least kMinExpectedVertices); 0: none. A
+  // refinement that does not converge stops here, in seconds, instead of
+  // when the memory is full. The sizes' count was 1.1 to 1.7 times the mesh's
+  // with uniform sizes, and 0.13 to 0.25 times with the default facet
+  // distance on curved surfaces (testdata, RING A1, A2, A5; bench/
+  // bench_budget.sh), so 100 leaves a margin of 13 or more.
+  double vertex_budget = 100;
   double time_limit = 0;                 // seconds for the whole run, 0: none
   // Seconds for one of CGAL's phases (kBudgetedPhases), 0: none. CGAL 5.5's
   // protection of feature curves takes seconds on the models we have measured
@@ -111,6 +120,13 @@ struct MeshOptions {
   // Set from outside to stop the mesher (it then throws); may be null.
   std::atomic<bool>* stop = nullptr;
 };
+
+// The least count the budget assumes the sizes call for: small models'
+// curved surfaces can ask for many times what their sizes say.
+constexpr double kMinExpectedVertices = 2000;
+// The vertex limit of a run: --max-vertices, or the budget where it is lower.
+struct SizingPlan;
+std::size_t vertex_limit(const MeshOptions& options, const SizingPlan& plan);
 
 // The phases --time-limit PHASE=S applies to (the optimisers have their own limits).
 inline const std::vector<std::string> kBudgetedPhases{"protection", "refinement"};
@@ -205,6 +221,7 @@ struct SizingPlan {
   // per stratum and size, with its thickness, the size requested and used.
   std::vector<std::string> refined_requested;  // the user's sizes
   std::vector<std::string> refined_defaults;   // derived defaults
+  double expected_vertices = 0;  // expected_vertex_count: what the sizes call for, roughly
 };
 // Pieces of a stratum thinner than the plan's facet distance there (a wedge
 // between two faults inside one stratum, which the thin-layer rule, measuring
@@ -213,6 +230,12 @@ struct SizingPlan {
 // samples make at least 1 percent of its boundary.
 std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index,
                                      const std::vector<ThicknessSample>& samples, const SizingPlan& plan);
+
+// The vertices a mesh with the plan's cell and facet sizes has, roughly
+// (from the strata's volumes and the surfaces' areas; curved surfaces, whose
+// facet distance asks for more, and --grade are not counted): the scale of the
+// refinement's default budget (MeshOptions::vertex_budget).
+double expected_vertex_count(const SurfaceComplex& complex, const SizingPlan& plan);
 
 // Throws RejectedError for unknown names, non-positive sizes and, with
 // strict_sizes, for a requested size that cannot resolve a stratum.

@@ -258,6 +258,14 @@ std::string stop_explanation(const detail::MeshStopped& stopped, const Watchdog&
                              const SizingPlan& plan, const HardPlaces& places) {
   std::string why;
   const StopReason reason = stopped.max_vertices ? StopReason::none : watchdog.reason();
+  const std::size_t limit = vertex_limit(options, plan);
+  if (stopped.max_vertices && limit != options.max_vertices)
+    return "it reached " + std::to_string(limit) + " vertices, its budget of " + format_number(options.vertex_budget) +
+           " times the " + format_number(std::max(kMinExpectedVertices, plan.expected_vertices)) +
+           " its sizes call for (--vertex-budget): the refinement does not converge (a facet angle near 30 "
+           "degrees, surfaces meeting at tiny angles: see the hard places above) or the model needs far more "
+           "vertices than its sizes say (curved surfaces at a small --facet-distance); ask for larger sizes, or "
+           "raise --vertex-budget";
   if (stopped.max_vertices)
     why = "it reached --max-vertices " + std::to_string(options.max_vertices);
   else if (reason == StopReason::external)
@@ -289,6 +297,13 @@ std::string stop_explanation(const detail::MeshStopped& stopped, const Watchdog&
 }
 
 }  // namespace
+
+std::size_t vertex_limit(const MeshOptions& options, const SizingPlan& plan) {
+  if (!(options.vertex_budget > 0)) return options.max_vertices;
+  const double budget = options.vertex_budget * std::max(kMinExpectedVertices, plan.expected_vertices);
+  if (options.max_vertices != 0 && budget >= static_cast<double>(options.max_vertices)) return options.max_vertices;
+  return static_cast<std::size_t>(std::llround(budget));
+}
 
 void check_mesh_options(const MeshOptions& options) {
   // A finite number from lo to hi, or the option's error saying why.
@@ -331,6 +346,9 @@ void check_mesh_options(const MeshOptions& options) {
       within(option + "-bound", o->sliver_bound, 0, 70, " degrees (a regular tetrahedron has 70.5)");
   }
   within("--threads", options.threads, 0, 4096, " (0: all cores)");
+  if (options.vertex_budget != 0)
+    within("--vertex-budget", options.vertex_budget, 1, 1e6,
+           " times the vertices the sizes call for (0: no budget; the default is 100)");
   within("--time-limit", options.time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
   for (const auto& [phase, limit] : options.phase_time_limits) {
     if (std::find(kBudgetedPhases.begin(), kBudgetedPhases.end(), phase) == kBudgetedPhases.end())
@@ -411,9 +429,15 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (warn) warn(m);
 
   const std::vector<PatchSource> patches = patch_sources(complex);
+  if (note)
+    note("the sizes call for about " + fixed(plan.expected_vertices, 0) + " vertices; meshing stops at " +
+         std::to_string(vertex_limit(options, plan)) +
+         (vertex_limit(options, plan) == options.max_vertices ? " (--max-vertices)" : " (--vertex-budget)"));
   // CGAL's mesher, then the sliver removal, with `run_options` (the options,
-  // or the options with one thread when the parallel mesh is redone).
-  const auto mesh_and_improve = [&](const MeshOptions& run_options) {
+  // or the options with one thread when the parallel mesh is redone), its
+  // vertex limit the budget's.
+  const auto mesh_and_improve = [&](MeshOptions run_options) {
+    run_options.max_vertices = vertex_limit(options, plan);
     const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
                               [&watchdog] { return watchdog.remaining(); }, tracked, note, &background};
     try {

@@ -15,6 +15,7 @@
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
+#include "geotet/quality.hpp"
 #include "mesh_cgal.hpp"
 
 namespace geotet {
@@ -401,7 +402,30 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
         floor = std::min(floor, plan.thickness[id].thickness * kEdgeFloorPerThickness);
     plan.edge_min_size = std::isfinite(floor) ? floor : 0;
   }
+  plan.expected_vertices = expected_vertex_count(complex, plan);
   return plan;
+}
+
+double expected_vertex_count(const SurfaceComplex& complex, const SizingPlan& plan) {
+  double cells = 0, facets = 0;
+  for (const auto& [id, volume] : enclosed_volumes(complex))
+    if (id >= 1 && static_cast<std::size_t>(id) < plan.cell_size.size() && plan.cell_size[id] > 0)
+      cells += std::abs(volume) / std::pow(plan.cell_size[id], 3);
+  const std::vector<PatchSource> patches = patch_sources(complex);
+  for (std::size_t i = 0; i < patches.size() && i < plan.patch_facet_size.size(); ++i) {
+    double area = 0;
+    for (const Triangle& t : complex.surfaces[patches[i].surface].parts[patches[i].part].triangles)
+      area += norm(area_normal(complex.vertices[t[0]], complex.vertices[t[1]], complex.vertices[t[2]])) / 2;
+    facets += area / (plan.patch_facet_size[i] * plan.patch_facet_size[i]);
+  }
+  // One vertex per R^3 and per f^2: CGAL's sizes bound circumradii, so its
+  // tetrahedra and triangles come smaller than the regular ones of edge R.
+  // The facet distance is not counted: a bound on the input's curvature per
+  // triangle (angle of neighbouring normals over their centres' distance)
+  // changed the count by under 2 percent on RING A1, A2 and A5 with the
+  // default sizes, where the mesh has 4 to 8 times this count; their extra
+  // vertices were not traced to their places.
+  return cells + facets;
 }
 
 std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index,
