@@ -21,7 +21,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -983,6 +985,120 @@ Model raw_faults() {
 }
 
 // ---------------------------------------------------------------------------
+// Random raw models for the soak (tests/soak/soak.py). `--random SEED` writes
+// random_SEED.gtc: sheets a modeller could export for the box [0,100] x
+// [0,80] x [0,60] (given to geo-conform as --box 0,0,0,100,80,60): one to
+// four horizons, wavy and dipping, some thin (0.3 to 2 apart), some dipping
+// into the one below at a small angle (a pinch-out), cut by up to two faults
+// that may stop inside the box, with throws up to 20; sheets stop short of or
+// run past the walls and the faults, and some carry a degenerate or a
+// duplicated triangle. Only the seed decides the model (our own generator,
+// not std::uniform_real_distribution, whose results differ between libraries).
+
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : state_(seed) {}
+  double uniform(double lo, double hi) { return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  int integer(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
+  bool chance(double p) { return uniform(0, 1) < p; }
+
+ private:
+  std::uint64_t next() {  // splitmix64
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t state_;
+};
+
+Model random_model(std::uint64_t seed) {
+  Random r(seed);
+  Model m;
+  m.name = "random_" + std::to_string(seed);
+  m.raw = true;
+  auto cells = [&r] { return r.integer(5, 16); };
+  auto past = [&r] { return r.uniform(-2.5, 3); };  // how far a sheet runs past (or, negative, stops short of) a border
+
+  struct Fault {
+    double x0, dip, strike, throw_z, zlo, zhi;
+    double x(double y, double z) const { return x0 + dip * z + strike * y; }
+  };
+  std::vector<Fault> faults;
+  const int fault_count = r.integer(0, 2);
+  for (int f = 0; f < fault_count; ++f) {
+    Fault fault{};
+    fault.x0 = fault_count == 1 ? r.uniform(30, 70) : f == 0 ? r.uniform(22, 42) : r.uniform(58, 78);
+    fault.dip = r.uniform(-0.25, 0.25);
+    fault.strike = r.uniform(-0.1, 0.1);
+    fault.throw_z = r.uniform(-20, 20);
+    fault.zlo = r.chance(0.3) ? r.uniform(3, 20) : -past() - 0.5;   // may end inside the box
+    fault.zhi = r.chance(0.3) ? r.uniform(40, 57) : 60 + past() + 0.5;
+    const double ylo = r.chance(0.2) ? r.uniform(4, 20) : -std::abs(past()) - 0.5;
+    const double yhi = r.chance(0.2) ? r.uniform(60, 76) : 80 + std::abs(past()) + 0.5;
+    SurfaceOut sheet = make_surface("fault" + std::to_string(f + 1), SurfaceKind::fault, {});
+    grid_sheet(sheet, [fault](double y, double z) { return Point{fault.x(y, z), y, z}; }, ylo, yhi, fault.zlo,
+               fault.zhi, cells(), cells());
+    m.surfaces.push_back(sheet);
+    faults.push_back(fault);
+  }
+
+  const int horizon_count = r.integer(1, 4);
+  double base = r.uniform(8, 20), slope_x = r.uniform(-0.08, 0.08), slope_y = r.uniform(-0.08, 0.08);
+  for (int h = 0; h < horizon_count; ++h) {
+    if (h > 0) {
+      if (r.chance(0.3)) {
+        base += r.uniform(0.3, 2);  // a thin layer
+      } else if (r.chance(0.3)) {
+        // Dips into the one below at a small angle, meeting it at x_meet: a pinch-out.
+        const double x_meet = r.uniform(20, 80), gap = r.uniform(1, 5);
+        base += gap;
+        slope_x -= gap / x_meet;
+      } else {
+        base += r.uniform(5, 15);
+        slope_x = r.uniform(-0.08, 0.08);
+        slope_y = r.uniform(-0.08, 0.08);
+      }
+    }
+    const double amplitude = r.chance(0.5) ? r.uniform(0, 3) : 0, wavelength = r.uniform(25, 120),
+                 phase = r.uniform(0, 6.3);
+    const double b = base, sx = slope_x, sy = slope_y;
+    SurfaceOut sheet = make_surface("horizon" + std::to_string(h + 1), SurfaceKind::horizon, {});
+    // One piece per fault block the horizon crosses, lifted by the throws on
+    // its west; a fault that ends above or below it does not cut it.
+    std::vector<double> cuts{0};
+    std::vector<double> lifts{0};
+    double lift = 0;
+    for (const Fault& fault : faults) {
+      const double z_here = b + sx * fault.x0 + sy * 40;
+      if (z_here < fault.zlo + 2 || z_here > fault.zhi - 2) continue;
+      cuts.push_back(fault.x(40, z_here));
+      lift += fault.throw_z;
+      lifts.push_back(lift);
+    }
+    cuts.push_back(100);
+    for (std::size_t piece = 0; piece + 1 < cuts.size(); ++piece) {
+      const double x0 = piece == 0 ? -past() : cuts[piece] - past() * 0.4;
+      const double x1 = piece + 2 == cuts.size() ? 100 + past() : cuts[piece + 1] + past() * 0.4;
+      const double dz = lifts[piece];
+      grid_sheet(
+          sheet,
+          [=](double x, double y) {
+            return Point{x, y, b + dz + sx * x + sy * y + amplitude * std::sin(2 * M_PI * x / wavelength + phase)};
+          },
+          x0, x1, -past(), 80 + past(), cells(), cells());
+    }
+    if (r.chance(0.2)) {
+      const Tri t = sheet.parts[0].tris[0];
+      sheet.parts[0].tris.push_back({t[0], t[0], t[1]});  // a repeated vertex
+    }
+    if (r.chance(0.2)) sheet.parts.back().tris.push_back(sheet.parts.back().tris.back());  // a duplicate
+    m.surfaces.push_back(sheet);
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------------------
 // Output.
 
 std::string format_number(double v) {
@@ -1047,12 +1163,25 @@ void write_model(const Model& m, const std::filesystem::path& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2 || std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help") {
+  const bool help = argc >= 2 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help");
+  const bool random = argc == 4 && std::string(argv[1]) == "--random";
+  if (help || !(argc == 2 || random)) {
     std::cerr << "usage: geotet-make-testdata OUTDIR\n"
-                 "Writes GeoTet's test models (NAME.gtc, NAME.seeds, NAME.volumes) into OUTDIR.\n";
-    return argc == 2 ? 0 : 2;
+                 "       geotet-make-testdata --random SEED OUTDIR\n"
+                 "Writes GeoTet's test models (NAME.gtc, NAME.seeds, NAME.volumes) into OUTDIR, or one random\n"
+                 "raw model, random_SEED.gtc, for the soak (geo-conform --box 0,0,0,100,80,60).\n";
+    return help ? 0 : 2;
   }
   try {
+    if (random) {
+      char* end = nullptr;
+      const unsigned long long seed = std::strtoull(argv[2], &end, 10);
+      if (*argv[2] == '\0' || *end != '\0') fail(std::string("--random: the seed must be a whole number, got ") + argv[2]);
+      const std::filesystem::path dir(argv[3]);
+      std::filesystem::create_directories(dir);
+      write_model(random_model(seed), dir);
+      return 0;
+    }
     const std::filesystem::path dir(argv[1]);
     std::filesystem::create_directories(dir);
     const double h = 8;  // target edge length (m)

@@ -452,6 +452,34 @@ class Improver {
     return true;
   }
 
+  // Whether every surface triangle at v keeps its facing with v moved to p.
+  // A surface vertex that leaves the polygon of its neighbours on the
+  // surface, or a curve vertex that passes a neighbour on its curve, flips a
+  // triangle there; the tetrahedra alone do not always see it: in a wedge a
+  // fraction of a unit thin (a horizon meeting a wall at 1.8 degrees, soak
+  // seed 7) a vertex on their straight curve slid 360 along it, out of the
+  // box, with every tetrahedron still positive.
+  bool keeps_surface(std::uint32_t v, const Point& p) const {
+    if (freedom_[v] == Freedom::free || freedom_[v] == Freedom::fixed) return true;
+    for (std::uint32_t t : incident_[v]) {
+      const Tetrahedron& k = tets_[t];
+      for (int i = 0; i < 4; ++i) {
+        if (k[i] == v) continue;  // the face opposite k[i] must hold v
+        std::array<std::uint32_t, 3> face{};
+        for (int j = 0, n = 0; j < 4; ++j)
+          if (j != i) face[n++] = k[j];
+        const std::size_t* index = surface_faces_.find(FaceKey(face[0], face[1], face[2]));
+        if (!index) continue;
+        const Triangle& tri = mesh_.triangles[*index];
+        const Point was = area_normal(points_[tri[0]], points_[tri[1]], points_[tri[2]]);
+        const auto at = [&](std::uint32_t u) { return u == v ? p : points_[u]; };
+        const Point now = area_normal(at(tri[0]), at(tri[1]), at(tri[2]));
+        if (!(dot(was, now) > 0)) return false;
+      }
+    }
+    return true;
+  }
+
   bool smooth(std::uint32_t v) {
     if (freedom_[v] == Freedom::fixed) return false;
     const Point start = points_[v];
@@ -481,7 +509,7 @@ class Improver {
       for (double step = 0.5 * length; step > 1e-3 * length; step *= 0.5) {
         Point candidate = best_point + step * direction;
         if (freedom_[v] == Freedom::plane) candidate = candidate - dot(candidate - start, axis_[v]) * axis_[v];
-        if (!place(v, candidate)) continue;
+        if (!place(v, candidate) || !keeps_surface(v, candidate)) continue;
         std::uint32_t candidate_worst = 0;
         const double q = star_quality(v, candidate, &candidate_worst);
         if (q > best + kMinGain) {
@@ -580,8 +608,9 @@ class Improver {
     for (double fraction : {1.0, 0.5, 0.25}) {
       Point candidate = start + fraction * step;
       if (freedom_[v] == Freedom::plane) candidate = candidate - dot(candidate - start, axis_[v]) * axis_[v];
-      if (!better(candidate)) continue;
-      if (freedom_[v] == Freedom::curved && !(place(v, candidate) && better(candidate))) continue;
+      if (!better(candidate) || !keeps_surface(v, candidate)) continue;
+      if (freedom_[v] == Freedom::curved && !(place(v, candidate) && better(candidate) && keeps_surface(v, candidate)))
+        continue;
       move(v, candidate);
       return true;
     }

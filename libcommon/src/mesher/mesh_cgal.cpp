@@ -611,6 +611,11 @@ template struct ExposeMember<UncheckedVerticesOf<ProtectOf<CGAL::Parallel_tag>, 
 
 // Where the placement cannot follow CGAL (the caller then runs CGAL's).
 struct PlacementFailed {};
+// The run's stop flag was set (a time limit), or the balls passed the vertex
+// limit: the layout of curves that run close at a tiny floor can take long.
+struct PlacementStopped {
+  bool max_vertices = false;
+};
 // Layouts at most; measured, the testdata and RING models settle in 2 to 11.
 constexpr int kPlacementRounds = 12;
 
@@ -641,8 +646,9 @@ struct PlacedBall {
 // (tests run it always and require that it change nothing).
 class BallPlacement {
  public:
-  BallPlacement(const Domain& domain, const EdgeSize& size, double minimal_size)
-      : domain_(domain), size_(size), minimal_size_(minimal_size) {}
+  BallPlacement(const Domain& domain, const EdgeSize& size, double minimal_size, const std::atomic<bool>* stop,
+                std::size_t max_balls)
+      : domain_(domain), size_(size), minimal_size_(minimal_size), stop_(stop), max_balls_(max_balls) {}
 
   // Lays the balls out until CGAL's rules hold or max_rounds; the number
   // of rounds, and whether CGAL's refine_balls would change nothing.
@@ -678,6 +684,11 @@ class BallPlacement {
     std::vector<std::pair<double, double>> caps;  // (arc length from start, size at most there)
   };
 
+  // Throws PlacementStopped when the run is to stop or `more` balls would pass the limit.
+  void check_stop(std::size_t more) const {
+    if (stop_ && stop_->load(std::memory_order_relaxed)) throw PlacementStopped{false};
+    if (max_balls_ != 0 && balls.size() + more >= max_balls_) throw PlacementStopped{true};
+  }
   static double inserted_radius(double weight) { return std::sqrt(weight * CGAL::Mesh_3::internal::weight_modifier); }
   double query_size(const K::Point_3& p, int dimension, Index index) const {
     const double s = size_(p, dimension, index);
@@ -775,6 +786,7 @@ class BallPlacement {
       const std::size_t vp = c.start_corner >= 0 ? corner_ball_[c.start_corner]
                                                  : add(c.start, CGAL::square(c.first_size), 1, c.index, curve, 0);
       const std::size_t vq = c.loop ? vp : corner_ball_[c.end_corner];
+      check_stop(0);
       sample(vp, vq, curve);
     }
     mark_special();
@@ -788,6 +800,7 @@ class BallPlacement {
   // they are spread by the integral of 1 / spacing, the first and last just
   // outside the end balls. The radii then shrink to fit the gaps they got.
   static constexpr double kSpacing = 1.2;
+  static constexpr int kSingleSteps = 16;
   static constexpr double kClear = 1.02;  // a centre this far outside a neighbour's inserted ball
   void sample(std::size_t vp, std::size_t vq, int curve) {
     const Curve& c = curves_[curve];
@@ -804,6 +817,7 @@ class BallPlacement {
       std::vector<std::pair<double, double>> table{{first, 0.0}};
       double arc = first, integral = 0, g = spacing(first);
       while (arc < last) {
+        if (table.size() % 4096 == 0) check_stop(static_cast<std::size_t>(integral));
         const double next = std::min(last, arc + 0.1 * g);
         const double gn = spacing(next);
         integral += (next - arc) * (1 / g + 1 / gn) / 2;
@@ -811,8 +825,13 @@ class BallPlacement {
         g = gn;
         table.emplace_back(arc, integral);
       }
-      // As many gaps as the integral says, more while a gap is too wide for the radii at its ends.
-      for (int gaps = std::max(0, static_cast<int>(std::lround(integral)));; ++gaps) {
+      // As many gaps as the integral says, more while a gap is too wide for
+      // the radii at its ends: one more at a time for a while, then an
+      // eighth more, so that a curve whose sizes shrink to a tiny floor
+      // (thousands of gaps short) takes a few dozen tries, not thousands.
+      const int planned = std::max(0, static_cast<int>(std::lround(integral)));
+      for (int gaps = planned;; gaps += gaps < planned + kSingleSteps ? 1 : std::max(1, gaps / 8)) {
+        check_stop(static_cast<std::size_t>(gaps));
         at.assign({0.0});
         if (gaps == 0) {
           at.push_back((first + last) / 2);
@@ -1034,6 +1053,8 @@ class BallPlacement {
   const Domain& domain_;
   EdgeSize size_;
   double minimal_size_;
+  const std::atomic<bool>* stop_;
+  std::size_t max_balls_;  // 0: none
   std::vector<Corner> corners_;
   std::map<K::Point_3, int> corner_at_;
   std::vector<Curve> curves_;
@@ -1071,11 +1092,15 @@ PlacementReport protect_placed(C3t3Of<Tag>& c3t3, const Domain& domain, const Ed
   using C3t3 = C3t3Of<Tag>;
   using Tr = typename C3t3::Triangulation;
   using Vertex_handle = typename C3t3::Vertex_handle;
-  BallPlacement placement(domain, size, minimal_size);
+  BallPlacement placement(domain, size, minimal_size, stop, max_vertices);
   std::pair<int, bool> outcome;
   try {
     outcome = placement.place(kPlacementRounds);
   } catch (const PlacementFailed&) {
+    return report;
+  } catch (const PlacementStopped& stopped) {
+    *error = stopped.max_vertices ? CGAL::CGAL_MESH_3_MAXIMAL_NUMBER_OF_VERTICES_REACHED : CGAL::CGAL_MESH_3_STOPPED;
+    report.placed = true;  // not CGAL's placement instead: the run stops
     return report;
   }
   report.rounds = outcome.first;
