@@ -14,6 +14,7 @@ option(GEOTET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(GEOTET_FUZZ "Build the libFuzzer harnesses of the readers (clang; implies GEOTET_SANITIZE)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 
 if(GEOTET_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -46,6 +47,29 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLega
 add_subdirectory(libcommon)
 add_subdirectory(tools)
 add_subdirectory(testdata/generator)
+
+# Installed beside the tools: the page of our file format and the bundled
+# examples with the picture script they use (share/geotet/examples runs as
+# make -C /usr/share/geotet/examples BIN=/usr/bin OUT=/tmp/example).
+install(FILES man/geotet-complex.5 DESTINATION ${CMAKE_INSTALL_MANDIR}/man5)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/geotet/examples)
+install(PROGRAMS scripts/render_mesh.py DESTINATION ${CMAKE_INSTALL_DATADIR}/geotet/scripts)
+
+# cpack -G DEB in the build folder: a Debian package whose dependencies
+# dpkg-shlibdeps reads off the tools' shared libraries (Debian 12's runtime
+# packages of VTK, TBB, GMP and MPFR; CGAL is header-only).
+set(CPACK_PACKAGE_NAME geotet)
+set(CPACK_PACKAGE_VENDOR "GeoTet")
+set(CPACK_PACKAGE_CONTACT "GeoTet developers <geotet@invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "tetrahedral meshes of geological models, for FLAC3D and ParaView")
+set(CPACK_PACKAGE_DESCRIPTION "Command-line tools that check and conform triangulated geological surfaces (horizons, faults, topography), orient and label them, mesh the strata with CGAL's Mesh_3 and a sliver removal of their own, report the mesh quality and write FLAC3D and VTK grids.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "bash-completion, man-db, make, python3")
+include(CPack)
 if(GEOTET_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
