@@ -132,6 +132,9 @@ no_leftovers small.mesh
 run 1 geo-mesh --threads 1 --cell-size 2 --time-limit 1 "$TESTDATA/faulted.gtc" -o slow.mesh
 expect_in err "time limit of 1 s was reached"
 no_leftovers slow.mesh
+run 1 geo-mesh --threads 1 --time-limit improve=0.001 "$TESTDATA/faulted.gtc" -o improve.mesh
+expect_in err "meshing stopped during improve: it ran past its time limit of 0.001 s (--time-limit improve=0.001)"
+no_leftovers improve.mesh
 run 1 geo-mesh --threads 1 --time-limit protection=0.001 "$TESTDATA/faulted.gtc" -o protect.mesh
 expect_in err "meshing stopped during protection: it ran past its time limit of 0.001 s (--time-limit protection=0.001)"
 expect_in err "pairs of close curves (closest 2 apart"

@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> time_limits;
   repeatable(app.add_option("--time-limit", time_limits,
                             "Stop (and write nothing) after SECONDS for the whole run, or PHASE=SECONDS for the "
-                            "protection or refinement phase (0: none; default: none, protection=300; repeatable)"));
+                            "protection, refinement or improve phase (0: none; default: none, protection=300; repeatable)"));
   std::string max_memory;
   app.add_option("--max-memory", max_memory,
                  "Stop (and write nothing) when memory use passes SIZE (4G, 512M; 0: none; default: three quarters of "
@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::duration<double>(limit + grace));
         std::lock_guard<std::mutex> lock(writing_mutex);
         if (writing) return;
-        std::cerr << tool.name() << ": error: CGAL did not stop within " << fixed(grace, 0)
+        std::cerr << tool.name() << ": error: meshing did not stop within " << fixed(grace, 0)
                   << " s of the time limit; nothing was written\n";
         geotet::discard_temporary_outputs();
         std::_Exit(geotet::kExitRejected);

@@ -25,6 +25,8 @@
 // (CGAL's parallel mesher leaves these, and no other flip can take them out).
 #pragma once
 
+#include <atomic>
+
 #include <array>
 #include <cstddef>
 #include <functional>
@@ -55,7 +57,11 @@ struct ImproveOptions {
   // 0.46 / 0.70, for -9 to +45 percent time per model in one run (noise about
   // 30 percent); at size 250 on A1 0.66 / 0.85.
   int smoothing_sweeps = 2;
+  // Set from outside (a time limit): improve_mesh throws ImproveStopped
+  // between two operations, the mesh half improved; may be null.
+  const std::atomic<bool>* stop = nullptr;
 };
+struct ImproveStopped {};
 
 struct ImproveReport {
   std::size_t slivers_before = 0, slivers_after = 0;  // tetrahedra with an angle past the target

@@ -129,7 +129,7 @@ struct SizingPlan;
 std::size_t vertex_limit(const MeshOptions& options, const SizingPlan& plan);
 
 // The phases --time-limit PHASE=S applies to (the optimisers have their own limits).
-inline const std::vector<std::string> kBudgetedPhases{"protection", "refinement"};
+inline const std::vector<std::string> kBudgetedPhases{"protection", "refinement", "improve"};
 // The memory budget in bytes that `max_memory` stands for (0: none).
 double memory_budget(double max_memory);
 

@@ -154,6 +154,7 @@ class Improver {
       ++report.passes;
       std::size_t changes = 0;
       for (const auto& [q, t] : slivers) {
+        check_stop();
         if (!alive_[t] || quality(t) >= options_.target_angle) continue;
         if (try_edge_removals(t)) {
           ++report.edge_removals, ++changes;
@@ -459,8 +460,24 @@ class Improver {
   // fraction of a unit thin (a horizon meeting a wall at 1.8 degrees, soak
   // seed 7) a vertex on their straight curve slid 360 along it, out of the
   // box, with every tetrahedron still positive.
+  // And v stays within the bounding box of its neighbours: in a star of
+  // needles (the same wedge, two threads) every triangle kept its facing
+  // while a curve vertex walked 800 along its line, one move at a time.
   bool keeps_surface(std::uint32_t v, const Point& p) const {
     if (freedom_[v] == Freedom::free || freedom_[v] == Freedom::fixed) return true;
+    Point lo = p, hi = p;
+    bool first = true;
+    for (std::uint32_t t : incident_[v])
+      for (std::uint32_t u : tets_[t])
+        if (u != v) {
+          for (int c = 0; c < 3; ++c) {
+            lo[c] = first ? points_[u][c] : std::min(lo[c], points_[u][c]);
+            hi[c] = first ? points_[u][c] : std::max(hi[c], points_[u][c]);
+          }
+          first = false;
+        }
+    for (int c = 0; c < 3; ++c)
+      if (p[c] < lo[c] || p[c] > hi[c]) return false;
     for (std::uint32_t t : incident_[v]) {
       const Tetrahedron& k = tets_[t];
       for (int i = 0; i < 4; ++i) {
@@ -637,12 +654,17 @@ class Improver {
     return flips;
   }
 
+  void check_stop() const {
+    if (options_.stop && options_.stop->load(std::memory_order_relaxed)) throw ImproveStopped{};
+  }
+
   void improve_bulk(ImproveReport& report) {
     for (int sweep = 0; sweep < options_.smoothing_sweeps; ++sweep) {
       flip_for_bulk(kBulkFlipBelow, report);
       const std::vector<std::vector<std::uint32_t>> classes = independent_classes();
       std::size_t moved = 0;
       for (const std::vector<std::uint32_t>& members : classes) {
+        check_stop();
         moved += tbb::parallel_reduce(
             tbb::blocked_range<std::size_t>(0, members.size(), 256), std::size_t{0},
             [&](const tbb::blocked_range<std::size_t>& r, std::size_t count) {

@@ -352,8 +352,8 @@ void check_mesh_options(const MeshOptions& options) {
   within("--time-limit", options.time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
   for (const auto& [phase, limit] : options.phase_time_limits) {
     if (std::find(kBudgetedPhases.begin(), kBudgetedPhases.end(), phase) == kBudgetedPhases.end())
-      throw Error("--time-limit " + phase, "no such phase; the phases with a time limit are protection and "
-                                           "refinement (the optimisers have --odt-time and the like)");
+      throw Error("--time-limit " + phase, "no such phase; the phases with a time limit are protection, "
+                                           "refinement and improve (the optimisers have --odt-time and the like)");
     within("--time-limit " + phase, limit, 0, kLongestTimeLimit, " seconds (0: none)");
   }
   if (!(options.max_memory >= 0 || options.max_memory == -1) || !std::isfinite(options.max_memory))
@@ -460,8 +460,17 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
 
     if (options.improve) {
       const auto start = std::chrono::steady_clock::now();
-      report(progress, "improve", 0.0);
-      result.improvement = improve_mesh(result.mesh, &index, options.improvement);
+      report(tracked, "improve", 0.0);
+      ImproveOptions improvement = options.improvement;
+      improvement.stop = &stop;  // the watchdog's: the run's time limit and --time-limit improve=S
+      try {
+        result.improvement = improve_mesh(result.mesh, &index, improvement);
+      } catch (const ImproveStopped&) {
+        throw RejectedError("", "meshing stopped during improve: " +
+                                    stop_explanation(detail::MeshStopped{"improve", false}, watchdog, options, plan,
+                                                     places) +
+                                    "; nothing was written");
+      }
       const ImproveReport& r = result.improvement;
       MeshPhase phase{"improve", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                       result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}};
