@@ -23,11 +23,13 @@ Outcomes of a run:
   warned    the mesh fails geo-quality only on volumes of strata that geo-mesh
             warned about (thin wedges it cannot resolve at those sizes)
   rejected  a tool exited 1 with its error message (a documented outcome)
+  overran   geo-mesh's last resort: a phase did not stop within the grace
+            after the time limit, and the process ended itself (exit 1,
+            "did not stop within"): documented, but a phase that cannot be
+            stopped in time (CGAL 5.5's refine_balls checks no stop flag)
   FAILURE   a crash or signal, exit 2 (internal error on our own valid
-            input), exit 1 without a message, no exit within S + 60 s or
-            geo-mesh's "did not stop within" (a phase that ignored the stop
-            flag), a sanitizer report, or a mesh that fails geo-quality
-            otherwise
+            input), exit 1 without a message, no exit within S + 60 s, a
+            sanitizer report, or a mesh that fails geo-quality otherwise
 Prints one line per run and a table of counts; exit 1 if any FAILURE.
 """
 import argparse
@@ -65,8 +67,8 @@ def call(args, timeout, stdin=None):
         message = [line for line in err.splitlines() if f"{name}: error:" in line]
         if not message:
             raise Outcome("FAILURE", f"{name} exited 1 without an error message")
-        if "did not stop within" in message[0]:  # geo-mesh's last resort: a phase ignored the stop flag
-            raise Outcome("FAILURE", message[0][:300])
+        if "did not stop within" in message[0]:  # geo-mesh's last resort: a phase that cannot be stopped
+            raise Outcome("overran", message[0][:300])
         raise Outcome("rejected", message[0][:300])
     if proc.returncode != 0:
         raise Outcome("FAILURE", f"{name} exited {proc.returncode}: {err.strip()[:400]}")
@@ -169,7 +171,7 @@ def main():
                 failures.append(f"seed {seed} ({label}): {detail}")
     print(f"\n{len(cases)} models, {sum(counts.values())} runs in {time.monotonic() - start:.0f} s "
           f"(work in {work}):")
-    for kind in ("pass", "warned", "rejected", "FAILURE"):
+    for kind in ("pass", "warned", "rejected", "overran", "FAILURE"):
         print(f"  {kind:8} {counts.get(kind, 0)}")
     if failures:
         print("FAIL:\n  " + "\n  ".join(failures), file=sys.stderr)
