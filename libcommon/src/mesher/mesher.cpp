@@ -429,15 +429,15 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (warn) warn(m);
 
   const std::vector<PatchSource> patches = patch_sources(complex);
+  const std::size_t limit = vertex_limit(options, plan);
   if (note)
     note("the sizes call for about " + fixed(plan.expected_vertices, 0) + " vertices; meshing stops at " +
-         std::to_string(vertex_limit(options, plan)) +
-         (vertex_limit(options, plan) == options.max_vertices ? " (--max-vertices)" : " (--vertex-budget)"));
+         std::to_string(limit) + (limit == options.max_vertices ? " (--max-vertices)" : " (--vertex-budget)"));
   // CGAL's mesher, then the sliver removal, with `run_options` (the options,
   // or the options with one thread when the parallel mesh is redone), its
   // vertex limit the budget's.
   const auto mesh_and_improve = [&](MeshOptions run_options) {
-    run_options.max_vertices = vertex_limit(options, plan);
+    run_options.max_vertices = limit;
     const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
                               [&watchdog] { return watchdog.remaining(); }, tracked, note, &background};
     try {
