@@ -407,6 +407,9 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
   }
 
   BufferedWriter w(out);
+  ThrottledProgress shown(options.progress, "writing");
+  const std::size_t lines = mesh.vertices.size() + mesh.tetrahedra.size() + face_vertices.size();
+  std::size_t written = 0;
   w << "* FLAC3D " << (options.legacy ? "5 " : "") << "grid produced by " << options.producer << '\n';
   w << "* GRIDPOINTS\n";
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
@@ -418,6 +421,7 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
     w.real(p[1]) << ' ';
     w.real(p[2]) << '\n';
     w.maybe_flush();
+    shown.update(++written, lines);
   }
   w << "* ZONES\n";
   for (std::size_t i = 0; i < mesh.tetrahedra.size(); ++i) {
@@ -427,6 +431,7 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
     for (std::uint32_t v : t) w << ' ', w.number(gridpoint[v]);
     w << '\n';
     w.maybe_flush();
+    shown.update(++written, lines);
   }
   const std::string slot = group_name(options.slot, summary.warnings);
   const std::string zone_slot = options.legacy ? std::to_string(slot_number) : "\"" + slot + "\"";
@@ -440,6 +445,7 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
       for (std::uint32_t v : face_vertices[f]) w << ' ', w.number(gridpoint[v]);
       w << '\n';
       w.maybe_flush();
+      shown.update(++written, lines);
     }
     w << "* FACE GROUPS\n";
     write_groups(w, "FGROUP", surface_groups, zone_slot, summary.face_groups, slot);

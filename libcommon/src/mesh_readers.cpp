@@ -1,6 +1,7 @@
 #include "geotet/mesh_readers.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -94,7 +95,9 @@ ElementType element_type(long long type) {
 class GmshReader {
  public:
   GmshReader(std::istream& in, const std::string& label, const MeshReadOptions& options, MeshReadReport* report)
-      : reader_(in, label), label_(label), options_(options), report_(report) {}
+      : reader_(in, label), label_(label), options_(options), report_(report) {
+    reader_.show_progress(options.progress, "reading", options.input_bytes);
+  }
 
   TetMesh read() {
     bool any = false;
@@ -420,9 +423,15 @@ TetMesh read_any_mesh(const std::string& path, MeshFormat format, const MeshRead
                               "VTK XML); name the file .mesh, .msh or .vtu, or give --input-format");
   }
   if (report) report->format = format;
+  MeshReadOptions sized = options;
+  if (!from_stdin && sized.input_bytes == 0) {
+    std::error_code ignored;  // no size: no fraction to show
+    const auto bytes = std::filesystem::file_size(path, ignored);
+    if (!ignored) sized.input_bytes = bytes;
+  }
   switch (format) {
-    case MeshFormat::medit: return read_medit(*in, label, options);
-    case MeshFormat::gmsh: return read_gmsh(*in, label, options, report);
+    case MeshFormat::medit: return read_medit(*in, label, sized);
+    case MeshFormat::gmsh: return read_gmsh(*in, label, sized, report);
     case MeshFormat::vtu: return read_vtu(read_all(*in), label, options, report);
     case MeshFormat::automatic: break;
   }

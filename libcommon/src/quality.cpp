@@ -400,7 +400,9 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
   // One pass: every metric of every tetrahedron, struct of arrays in subdomain order.
   std::array<std::unique_ptr<double[]>, kMetricCount> values;
   for (auto& v : values) v.reset(new double[std::max<std::size_t>(n, 1)]);
+  ThrottledProgress shown(options.progress, "metrics");
   for (std::size_t t = 0; t < n; ++t) {
+    shown.update(t, n);
     const Tetrahedron& tet = mesh.tetrahedra[t];
     for (std::uint32_t v : tet)
       if (v >= nv)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <iostream>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -62,6 +63,7 @@ class MeditTokens {
     return static_cast<int>(ref);
   }
   const TextReader& reader() const { return reader_; }
+  TextReader& reader() { return reader_; }
 
  private:
   void read_name_comment(std::string_view text) {
@@ -125,6 +127,7 @@ int skipped_section_width(std::string_view keyword) {
 TetMesh read_medit(std::istream& in, const std::string& label, const MeshReadOptions& options) {
   TetMesh mesh;
   MeditTokens tokens(in, label, mesh);
+  tokens.reader().show_progress(options.progress, "reading", options.input_bytes);
   std::string_view word = tokens.next();
   if (word.empty()) {
     check_pipe_input(label, true);
@@ -185,11 +188,17 @@ TetMesh read_medit_file(const std::string& path, const MeshReadOptions& options)
   if (path == "-") return read_medit(std::cin, "<stdin>", options);
   std::ifstream in(path);
   if (!in) throw Error(path, "cannot open the file (does it exist, and may you read it?)");
-  return read_medit(in, path, options);
+  MeshReadOptions sized = options;
+  std::error_code ignored;  // no size: no fraction to show
+  if (const auto bytes = std::filesystem::file_size(path, ignored); !ignored) sized.input_bytes = bytes;
+  return read_medit(in, path, sized);
 }
 
-void write_medit(std::ostream& out, const TetMesh& mesh) {
+void write_medit(std::ostream& out, const TetMesh& mesh, const ProgressCallback& progress) {
   BufferedWriter w(out);
+  ThrottledProgress shown(progress, "writing");
+  const std::size_t lines = mesh.vertices.size() + mesh.edges.size() + mesh.triangles.size() + mesh.tetrahedra.size();
+  std::size_t written = 0;
   w << "MeshVersionFormatted 2\n# written by GeoTet " << GEOTET_VERSION << '\n';
   for (const auto& [id, name] : mesh.subdomain_names) (w << "# subdomain ").integer(id) << ' ' << name << '\n';
   for (const auto& [id, name] : mesh.surface_names) (w << "# surface ").integer(id) << ' ' << name << '\n';
@@ -202,14 +211,16 @@ void write_medit(std::ostream& out, const TetMesh& mesh) {
     w.real_17g(p[1]) << ' ';
     w.real_17g(p[2]) << ' ';
     w.integer(i < mesh.vertex_refs.size() ? mesh.vertex_refs[i] : 0) << '\n';
+    shown.update(++written, lines);
   }
-  auto write_section = [&w](const char* name, const auto& elements, const std::vector<int>& refs) {
+  auto write_section = [&](const char* name, const auto& elements, const std::vector<int>& refs) {
     if (elements.empty()) return;
     w << name << '\n';
     w.number(elements.size()) << '\n';
     for (std::size_t i = 0; i < elements.size(); ++i) {
       for (std::uint32_t v : elements[i]) w.number(static_cast<std::uint64_t>(v) + 1) << ' ';
       w.integer(i < refs.size() ? refs[i] : 0) << '\n';
+      shown.update(++written, lines);
     }
   };
   write_section("Edges", mesh.edges, mesh.edge_refs);

@@ -11,8 +11,15 @@ TextReader::TextReader(std::istream& in, std::string file_label) : in_(in), file
 bool TextReader::next_line() {
   if (!std::getline(in_, line_)) return false;
   ++line_number_;
+  if (progress_) progress_->update(bytes_read_ += line_.size() + 1, total_bytes_);
   if (!line_.empty() && line_.back() == '\r') line_.pop_back();
   return true;
+}
+
+void TextReader::show_progress(const ProgressCallback& callback, std::string phase, std::uint64_t total_bytes) {
+  if (!callback || total_bytes == 0) return;
+  total_bytes_ = total_bytes;
+  progress_.emplace(callback, std::move(phase));
 }
 
 std::string TextReader::where() const { return file_ + ":" + std::to_string(line_number_); }

@@ -1,5 +1,6 @@
 #include "geotet/tool.hpp"
 
+#include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,6 +9,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <sstream>
 
@@ -25,7 +27,8 @@ std::string version_string(const std::string& tool_name) {
   return tool_name + " (GeoTet) " + GEOTET_VERSION;
 }
 
-Tool::Tool(std::string name, std::string summary) : name_(std::move(name)), app_(std::move(summary), name_) {
+Tool::Tool(std::string name, std::string summary)
+    : name_(std::move(name)), app_(std::move(summary), name_), line_(std::make_shared<ProgressLine>()) {
   app_.set_version_flag("--version", version_string(name_), "Print the version and exit");
   app_.add_flag("-q,--quiet", quiet_, "Print only errors");
   app_.add_flag("-v,--verbose", verbose_count_, "Print more detail (repeat for more)");
@@ -33,39 +36,72 @@ Tool::Tool(std::string name, std::string summary) : name_(std::move(name)), app_
   app_.get_formatter()->column_width(34);
 }
 
+// The progress line on the terminal: what is drawn, so that a message can
+// clear it first and the next update redraw it; a mutex, as the mesher's
+// ticker draws from a thread of its own.
+namespace {
+std::size_t terminal_columns() {
+  winsize size{};
+  if (::ioctl(STDERR_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 10) return size.ws_col;
+  return 80;
+}
+}  // namespace
+
+struct Tool::ProgressLine {
+  std::mutex mutex;
+  std::string phase;  // of the line drawn; empty: none
+  std::string text;   // the line as drawn, to redraw it after a message
+};
+
+void Tool::print(const std::string& text, bool redraw) const {
+  std::lock_guard<std::mutex> lock(line_->mutex);
+  if (!line_->text.empty()) std::cerr << "\r\033[K";
+  std::cerr << name_ << ": " << text << '\n';
+  if (!redraw) line_->text.clear(), line_->phase.clear();
+  if (!line_->text.empty()) std::cerr << line_->text;
+  std::cerr.flush();
+}
+
 void Tool::info(const std::string& message) const {
-  if (verbosity_ >= 0) std::cerr << name_ << ": " << message << '\n';
+  if (verbosity_ >= 0) print(message);
 }
 
 void Tool::detail(const std::string& message) const {
-  if (verbosity_ >= 1) std::cerr << name_ << ": " << message << '\n';
+  if (verbosity_ >= 1) print(message);
 }
 
 void Tool::warning(const std::string& message) const {
-  if (verbosity_ >= 0) std::cerr << name_ << ": warning: " << message << '\n';
+  if (verbosity_ >= 0) print("warning: " + message);
 }
 
 ProgressCallback Tool::progress() const {
   if (verbosity_ < 0 || !::isatty(STDERR_FILENO)) {
     if (verbosity_ < 2) return {};
     // -vv without a terminal: one line per phase, for logs.
-    auto last = std::make_shared<std::string>();
-    return [name = name_, last](const ProgressEvent& e) {
-      if (e.phase == *last) return;
-      *last = e.phase;
+    return [name = name_, line = line_](const ProgressEvent& e) {
+      std::lock_guard<std::mutex> lock(line->mutex);
+      if (e.phase == line->phase) return;
+      line->phase = e.phase;
       std::cerr << name << ": " << e.phase << (e.detail.empty() ? "" : " " + e.detail) << '\n';
     };
   }
-  auto last = std::make_shared<std::string>();
-  return [name = name_, last](const ProgressEvent& e) {
-    if (!last->empty() && e.phase != *last) std::cerr << '\n';
-    *last = e.phase;
-    std::cerr << "\r\033[K" << name << ": " << e.phase;
-    if (e.fraction >= 0) std::cerr << ' ' << static_cast<int>(e.fraction * 100 + 0.5) << '%';
-    if (!e.detail.empty()) std::cerr << ' ' << e.detail;
+  return [name = name_, line = line_](const ProgressEvent& e) {
+    std::lock_guard<std::mutex> lock(line->mutex);
+    // A phase that ended without its 100% keeps its last line.
+    if (!line->phase.empty() && e.phase != line->phase) std::cerr << '\n';
+    line->phase = e.phase;
+    std::string text = name + ": " + e.phase;
+    if (e.fraction >= 0) text += ' ' + std::to_string(static_cast<int>(e.fraction * 100 + 0.5)) + '%';
+    if (!e.detail.empty()) text += ' ' + e.detail;
+    // A line longer than the terminal wraps, and '\r' then redraws only its last part.
+    if (const std::size_t columns = terminal_columns(); text.size() >= columns) text.resize(columns - 1);
+    std::cerr << "\r\033[K" << text;
     if (e.fraction >= 1.0) {
       std::cerr << '\n';
-      last->clear();
+      line->phase.clear();
+      line->text.clear();
+    } else {
+      line->text = std::move(text);
     }
     std::cerr.flush();
   };
@@ -136,12 +172,12 @@ int Tool::run(int argc, char** argv, const std::function<int()>& body) {
   } catch (const UpstreamFailed& e) {
     return e.status();
   } catch (const Error& e) {
-    std::cerr << name_ << ": error: " << e.formatted() << '\n';
+    print("error: " + e.formatted(), false);
     return e.status();
   } catch (const std::bad_alloc&) {
-    std::cerr << name_ << ": error: out of memory; try a smaller model or a coarser size\n";
+    print("error: out of memory; try a smaller model or a coarser size", false);
   } catch (const std::exception& e) {
-    std::cerr << name_ << ": error: internal error: " << e.what() << " (please report it with the input)\n";
+    print(std::string("error: internal error: ") + e.what() + " (please report it with the input)", false);
   }
   return kExitFailure;
 }

@@ -3,6 +3,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -157,8 +158,27 @@ vtkNew<vtkCellArray> cells_of(vtkIdTypeArray* connectivity, int corners) {
   return cells;
 }
 
+// VTK's progress events, passed on as "writing".
+class ProgressObserver {
+ public:
+  ProgressObserver(vtkObject* source, const ProgressCallback& progress) : shown_(progress, "writing", 1) {
+    if (!progress) return;
+    command_->SetClientData(this);
+    command_->SetCallback([](vtkObject*, unsigned long, void* self, void* call_data) {
+      static_cast<ProgressObserver*>(self)->shown_.update(
+          static_cast<std::uint64_t>(*static_cast<double*>(call_data) * 1000), 1000);
+    });
+    source->AddObserver(vtkCommand::ProgressEvent, command_);
+  }
+
+ private:
+  ThrottledProgress shown_;
+  vtkNew<vtkCallbackCommand> command_;
+};
+
 template <class Writer>
-void write_with(Writer& writer, const std::string& path, const char* what) {
+void write_with(Writer& writer, const std::string& path, const char* what, const ProgressCallback& progress = {}) {
+  const ProgressObserver observer(writer, progress);
   writer->SetFileName(path.c_str());
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
@@ -316,7 +336,7 @@ VtuSummary write_vtu(const std::string& path, const TetMesh& mesh, const VtuWrit
   add_names(grid->GetFieldData(), "SubdomainNames", "SubdomainIds", names, options.names, summary.warnings);
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
-  write_with(writer, path, "unstructured grid");
+  write_with(writer, path, "unstructured grid", options.progress);
   summary.points = used.size();
   summary.cells = mesh.tetrahedra.size();
   return summary;

@@ -150,11 +150,18 @@ expect_in err "expected a size such as 4G"
 # Two faults at 1 degree (testdata/hardcorner): defaults finish, the 1-degree places are reported
 # before meshing and the slivers left are attributed to them; a protection stop names the corner.
 run 0 geo-mesh "$TESTDATA/hardcorner.gtc" -o hardcorner.mesh
-expect_in err "feature curves meet at 1.00 degrees"
-expect_in err "surfaces meet at 1.00 degrees along a junction"
+# One warning per kind of hard place, with its count and the worst three; each place at -v.
+expect_in err "geo-mesh: warning: hard places: 4 feature corners where curves meet under 5 degrees (the worst 3: 1.00 degrees at"
+expect_in err "geo-mesh: warning: hard places: 9 junctions where surfaces meet at small angles (the worst 3: 1.00 degrees at"
+expect_in err "(-v lists them all)"
+[ "$(grep -c 'warning: hard places:' "$WORK/err")" = 3 ] || fail "expected one warning per kind of hard place: $(grep 'hard place' "$WORK/err")"
+expect_not_in err "geo-mesh: hard place at"
 expect_in err "of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles"
 expect_in err "stratum 'middle' (2) is only about 0.342 thick between 'fault_a' and 'fault_b'"
 [ -s hardcorner.mesh ] || fail "no hardcorner.mesh"
+run 0 geo-mesh -v "$TESTDATA/hardcorner.gtc" -o hardcorner-listed.mesh
+[ "$(grep -c 'geo-mesh: hard place at .*feature curves meet at 1.00 degrees' "$WORK/err")" = 4 ] ||
+  fail "-v did not list the 4 corners: $(grep 'hard place' "$WORK/err" | head -5)"
 run 1 geo-mesh --time-limit protection=0.001 "$TESTDATA/hardcorner.gtc" -o hardcorner-stopped.mesh
 expect_in err "4 feature corners under 5 degrees (smallest 1.00 at (50, 40,"
 no_leftovers hardcorner-stopped.mesh

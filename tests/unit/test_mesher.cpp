@@ -588,10 +588,13 @@ TEST(MesherTestdata, HardCornerFinishesAndExplainsItsSlivers) {
   // 298 of 6625 triangles nearer the other fault, all in the wedge).
   std::cout << "[ mesh     ] hardcorner: " << check.triangle_mismatches_at_hard_places
             << " triangles nearer another surface where the 1-degree places bound the mesh\n";
+  // One warning per kind of hard place, with the count and the worst three.
   std::size_t corners = 0, tangent = 0, wedges = 0;
   for (const std::string& w : warnings) {
-    corners += w.find("feature curves meet at 1.00 degrees") != std::string::npos;
-    tangent += w.find("surfaces meet at 1.00 degrees") != std::string::npos;
+    if (w.find("hard places: 4 feature corners where curves meet under 5 degrees (the worst 3: 1.00 degrees at") == 0)
+      corners = 4;
+    if (w.find("junctions where surfaces meet at small angles (the worst 3: 1.00 degrees at") != std::string::npos)
+      ++tangent;
     wedges += w.find("thick between 'fault_a' and 'fault_b'") != std::string::npos &&
               w.find("the mesh cannot separate the two surfaces there") != std::string::npos;
   }
@@ -989,16 +992,48 @@ TEST(MesherHardPlaces, SmallCornerIsReportedWithWhereProtectionShrinks) {
   plan.edge_size = 0.5;
   plan.edge_min_size = 0.01;
   const HardPlaces places = hard_places(spike, plan);
+  // One warning for the kind, with the place; the place itself a note.
   const std::vector<std::string>& messages = places.messages;
   ASSERT_EQ(messages.size(), 1u);
-  EXPECT_NE(messages[0].find("'spike'"), std::string::npos) << messages[0];
-  EXPECT_NE(messages[0].find("meet at 1.72 degrees"), std::string::npos) << messages[0];
+  EXPECT_EQ(messages[0].find("hard places: 1 feature corner where curves meet under 5 degrees (1.72 degrees at (0, 0, 0) on 'spike')"), 0u)
+      << messages[0];
   // 0.5 / (2 sin(atan(0.03) / 2)) = 16.67
-  EXPECT_NE(messages[0].find("within 16.67 of the corner"), std::string::npos) << messages[0];
+  EXPECT_NE(messages[0].find("within 16.67 of the sharpest corner"), std::string::npos) << messages[0];
   EXPECT_NE(messages[0].find("floor 0.01"), std::string::npos) << messages[0];
+  ASSERT_EQ(places.notes.size(), 1u);
+  EXPECT_NE(places.notes[0].find("hard place at (0, 0, 0) ('spike'): feature curves meet at 1.72 degrees; within 16.67 of the corner"),
+            std::string::npos)
+      << places.notes[0];
   EXPECT_NE(places.protection_summary.find("1 feature corner under 5 degrees (smallest 1.72"), std::string::npos)
       << places.protection_summary;
   EXPECT_TRUE(hard_places(split_cube(false), plan).messages.empty());
+}
+
+// Many places of a kind: one warning with the count and the worst three,
+// sharpest first; every place a note.
+TEST(MesherHardPlaces, ManyPlacesOfAKindAreSummarisedWorstFirst) {
+  SurfaceComplex spikes;
+  ComplexBuilder b(spikes);
+  for (const double degrees : {3.0, 1.0, 4.0, 2.0}) {
+    const double x = 10 * degrees;
+    b.begin_surface("spike" + std::to_string(static_cast<int>(degrees)), SurfaceKind::fault, "");
+    b.begin_part().sides = {1, 1};
+    b.add_triangle({b.add_vertex({x, 0, 0}), b.add_vertex({x + 1, 0, 0}),
+                    b.add_vertex({x + 1, std::tan(degrees * M_PI / 180), 0})});
+  }
+  SizingPlan plan;
+  plan.edge_size = 0.5;
+  plan.edge_min_size = 0.01;
+  const HardPlaces places = hard_places(spikes, plan);
+  ASSERT_EQ(places.messages.size(), 1u);
+  const std::string& m = places.messages[0];
+  EXPECT_EQ(m.find("hard places: 4 feature corners where curves meet under 5 degrees (the worst 3: 1.00 degrees at (10, 0, 0) on 'spike1'; "
+                   "2.00 degrees at (20, 0, 0) on 'spike2'; 3.00 degrees at (30, 0, 0) on 'spike3'): "),
+            0u)
+      << m;
+  EXPECT_EQ(m.find("spike4"), std::string::npos) << m;
+  EXPECT_NE(m.find("(-v lists them all)"), std::string::npos) << m;
+  EXPECT_EQ(places.notes.size(), 4u);
 }
 
 TEST(MesherHardPlaces, CloseCurvesAreReportedWithTheSizeTheyForce) {
@@ -1031,9 +1066,13 @@ TEST(MesherHardPlaces, CloseCurvesAreReportedWithTheSizeTheyForce) {
   plan.edge_min_size = 0.15;
   places = hard_places(strip, plan);
   ASSERT_EQ(places.messages.size(), 1u);
-  EXPECT_TRUE(places.notes.empty());
-  EXPECT_NE(places.messages[0].find("the protecting-ball floor 0.15 is larger than that"), std::string::npos)
+  EXPECT_NE(places.messages[0].find("1 pair of feature curves closer than twice the protecting-ball floor 0.15 (0.2 apart at"),
+            std::string::npos)
       << places.messages[0];
+  EXPECT_NE(places.messages[0].find("balls overlap"), std::string::npos) << places.messages[0];
+  ASSERT_EQ(places.notes.size(), 1u);
+  EXPECT_NE(places.notes[0].find("the protecting-ball floor 0.15 is larger than that"), std::string::npos)
+      << places.notes[0];
   plan.edge_min_size = 0.01;
   plan.edge_size = 0.15;  // finer than the gap: nothing to report
   EXPECT_TRUE(hard_places(strip, plan).messages.empty());

@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(writing_mutex);
       writing = true;
     }
-    geotet::write_medit(out.stream(), result.mesh);
+    geotet::write_medit(out.stream(), result.mesh, tool.progress());
     out.commit();
 
     for (const geotet::MeshPhase& p : result.phases)

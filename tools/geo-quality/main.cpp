@@ -75,6 +75,8 @@ int main(int argc, char** argv) {
     Stopwatch clock;
     geotet::MeshReadOptions read_options;
     read_options.max_elements = max_elements;
+    read_options.progress = tool.progress();
+    options.progress = read_options.progress;
     const geotet::TetMesh mesh = geotet::read_medit_file(input, read_options);
     const std::string label = input == "-" ? "<stdin>" : input;
     tool.detail("read " + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.triangles.size()) +

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
       ->default_val(read_options.max_elements);
   return tool.run(argc, argv, [&] {
     geotet::MeshReadReport report;
+    read_options.progress = tool.progress();
+    options.progress = read_options.progress;
     const geotet::TetMesh mesh = geotet::read_any_mesh(input, geotet::mesh_format_from_name(format), read_options, &report);
     for (const std::string& w : report.warnings) tool.warning(w);
     tool.detail("read " + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.tetrahedra.size()) +

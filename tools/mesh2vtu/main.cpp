@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
       throw geotet::Error(is_stdout_name(output) ? "-o" : "--surfaces",
                           "VTK writes files: give a file name, not '-' (standard output)");
     geotet::MeshReadReport report;
+    read_options.progress = tool.progress();
     const geotet::TetMesh mesh = geotet::read_any_mesh(input, geotet::mesh_format_from_name(format), read_options, &report);
     for (const std::string& w : report.warnings) tool.warning(w);
     tool.detail("read " + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.tetrahedra.size()) +
@@ -61,6 +62,7 @@ int main(int argc, char** argv) {
     if (mesh.tetrahedra.empty()) throw geotet::RejectedError(input, "the mesh has no tetrahedra");
     geotet::VtuWriteOptions options;
     options.names = !no_names;
+    options.progress = read_options.progress;
     if (quality) options.cell_arrays = quality_arrays(mesh);
     geotet::AtomicOutput out(output, true);
     std::unique_ptr<geotet::AtomicOutput> surface_out;

@@ -58,6 +58,7 @@ struct Flac3dOptions {
   bool legacy = false;  // FLAC3D 5 .flac3d: no faces, numbered slots
   std::string producer = std::string("GeoTet ") + GEOTET_VERSION;
   std::string source = "mesh";  // names the input in messages ("model.mesh")
+  ProgressCallback progress;     // "writing", by lines written
 };
 
 // A group as written: its name, slot and member count.

@@ -31,6 +31,7 @@
 #include <cstddef>
 #include <functional>
 
+#include "geotet/progress.hpp"
 #include "geotet/tet_mesh.hpp"
 
 namespace geotet {
@@ -60,6 +61,8 @@ struct ImproveOptions {
   // Set from outside (a time limit): improve_mesh throws ImproveStopped
   // between two operations, the mesh half improved; may be null.
   const std::atomic<bool>* stop = nullptr;
+  // Where the stage and its steps are published for a progress line; may be null.
+  LiveCounts* live = nullptr;
 };
 struct ImproveStopped {};
 

@@ -227,7 +227,8 @@ struct SizingPlan {
 // between two faults inside one stratum, which the thin-layer rule, measuring
 // whole strata, does not see), where the mesh cannot separate the two
 // surfaces: a warning per stratum and pair of surfaces where such thickness
-// samples make at least 1 percent of its boundary.
+// samples make at least 1 percent of its boundary; the thinnest for its
+// facet distance first.
 std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index,
                                      const std::vector<ThicknessSample>& samples, const SizingPlan& plan);
 
@@ -245,10 +246,12 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
 // The places that make meshing hard, found before it (geo-validate's checks of
 // feature corners, near-tangent junctions and short feature edges), each with
 // its location, surfaces and the size it forces; geo-mesh warns with them.
-constexpr std::size_t kHardPlacesListed = 10;  // per kind; the rest are counted
+constexpr std::size_t kHardPlacesListed = 3;  // per kind, the worst; the rest are counted
 struct HardPlaces {
-  std::vector<std::string> messages;  // warnings, one per place (close curves the mesh resolves: one in all)
-  std::vector<std::string> notes;     // the close curves the mesh resolves, one per pair
+  // Warnings, one per kind of place: the count, the worst places and what
+  // they do to the mesh (close curves the mesh resolves: one in all).
+  std::vector<std::string> messages;
+  std::vector<std::string> notes;  // every place, one each (-v)
   // The places that can keep CGAL's protection from finishing (small-angle
   // corners, close curves), in a line for a stop message; empty when none.
   std::string protection_summary;

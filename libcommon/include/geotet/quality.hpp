@@ -192,6 +192,7 @@ struct QualityOptions {
   int bins = 20;
   std::vector<double> percentiles;  // further percentiles to compute (0 to 100), such as a requirement's p10
   std::size_t listed_bad = 10;  // how many negative/zero tetrahedra to name
+  ProgressCallback progress;    // "metrics", by tetrahedra measured
 };
 
 struct QualityReport {

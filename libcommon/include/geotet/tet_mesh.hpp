@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "geotet/model.hpp"
+#include "geotet/progress.hpp"
 
 namespace geotet {
 
@@ -34,6 +35,8 @@ struct TetMesh {
 
 struct MeshReadOptions {
   std::size_t max_elements = 500'000'000;
+  ProgressCallback progress;    // "reading", as the share of input_bytes read
+  std::uint64_t input_bytes = 0;  // the input's size, when known (read_any_mesh sets it for files)
 };
 
 // Medit ASCII .mesh (MeshVersionFormatted 1 or 2). Indices are 1-based in the
@@ -41,7 +44,7 @@ struct MeshReadOptions {
 TetMesh read_medit(std::istream& in, const std::string& label, const MeshReadOptions& options = {});
 TetMesh read_medit_file(const std::string& path, const MeshReadOptions& options = {});
 // Writes coordinates losslessly (max_digits10) and the name comments.
-void write_medit(std::ostream& out, const TetMesh& mesh);
+void write_medit(std::ostream& out, const TetMesh& mesh, const ProgressCallback& progress = {});
 
 // Signed volume of a tetrahedron: det[p1-p0, p2-p0, p3-p0] / 6.
 double signed_volume(const Point& p0, const Point& p1, const Point& p2, const Point& p3);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <istream>
 #include <string>
 #include <string_view>
@@ -10,6 +11,7 @@
 
 #include "geotet/error.hpp"
 #include "geotet/model.hpp"
+#include "geotet/progress.hpp"
 
 namespace geotet {
 
@@ -26,11 +28,16 @@ class TextReader {
 
   [[noreturn]] void fail(const std::string& message) const;
 
+  // Reports `phase` as the share of `total_bytes` read (0: unknown, nothing reported).
+  void show_progress(const ProgressCallback& callback, std::string phase, std::uint64_t total_bytes);
+
  private:
   std::istream& in_;
   std::string file_;
   std::string line_;
   std::uint32_t line_number_ = 0;
+  std::uint64_t bytes_read_ = 0, total_bytes_ = 0;
+  std::optional<ThrottledProgress> progress_;
 };
 
 // A word as it may be shown in a message: quoted, cut to 40 characters, control bytes as '?'.

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "geotet/error.hpp"
@@ -34,7 +35,8 @@ class Tool {
   void info(const std::string& message) const;     // shown unless -q
   void detail(const std::string& message) const;   // shown with -v
   void warning(const std::string& message) const;  // shown unless -q
-  // A progress callback that draws on stderr when it is a terminal (and not -q).
+  // A progress callback that draws on stderr when it is a terminal (and not
+  // -q). It may be called from any thread; messages clear its line first.
   ProgressCallback progress() const;
 
   // Parses the command line and runs `body`, turning exceptions into a message
@@ -47,6 +49,10 @@ class Tool {
   int verbosity_ = 0;
   int verbose_count_ = 0;
   bool quiet_ = false;
+  struct ProgressLine;
+  std::shared_ptr<ProgressLine> line_;  // shared with the callbacks progress() returns
+  // "name: text" on stderr, clearing the progress line first and redrawing it after.
+  void print(const std::string& text, bool redraw = true) const;
 };
 
 // "geo-mesh (GeoTet) 0.1.0"

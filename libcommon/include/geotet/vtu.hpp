@@ -31,6 +31,7 @@ struct VtuWriteOptions {
   // Write the "SubdomainNames" array; "SubdomainIds" is written either way.
   bool names = true;
   std::vector<CellArray> cell_arrays;
+  ProgressCallback progress;  // "writing", from VTK's progress events
 };
 
 struct VtuSummary {

@@ -8,6 +8,7 @@ add_library(geotet_mesher STATIC
   improve.cpp
   size_field.cpp
   voxel_locator.cpp
+  live_progress.cpp
 )
 if(NOT TARGET CGAL::TBB_support)
   include(CGAL_TBB_support)

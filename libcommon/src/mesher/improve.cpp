@@ -153,8 +153,10 @@ class Improver {
       std::sort(slivers.begin(), slivers.end());
       ++report.passes;
       std::size_t changes = 0;
-      for (const auto& [q, t] : slivers) {
+      for (std::size_t i = 0; i < slivers.size(); ++i) {
+        const std::uint32_t t = slivers[i].second;
         check_stop();
+        publish("sliver pass", i, slivers.size());
         if (!alive_[t] || quality(t) >= options_.target_angle) continue;
         if (try_edge_removals(t)) {
           ++report.edge_removals, ++changes;
@@ -644,7 +646,10 @@ class Improver {
       if (alive_[t] && quality(t) < kBulkScale * bound) poor.emplace_back(quality(t), t);
     std::sort(poor.begin(), poor.end());
     std::size_t flips = 0;
-    for (const auto& [q, t] : poor) {
+    for (std::size_t i = 0; i < poor.size(); ++i) {
+      const std::uint32_t t = poor[i].second;
+      check_stop();
+      publish("bulk flips", i, poor.size());
       if (!alive_[t] || quality(t) >= kBulkScale * bound) continue;
       if (try_edge_removals(t)) ++flips, ++report.bulk_edge_removals;
       else if (try_face_flips(t)) ++flips, ++report.bulk_face_flips;
@@ -657,14 +662,22 @@ class Improver {
   void check_stop() const {
     if (options_.stop && options_.stop->load(std::memory_order_relaxed)) throw ImproveStopped{};
   }
+  void publish(const char* stage, std::size_t done, std::size_t total) const {
+    if (!options_.live) return;
+    options_.live->stage.store(stage, std::memory_order_relaxed);
+    options_.live->done.store(done, std::memory_order_relaxed);
+    options_.live->total.store(total, std::memory_order_relaxed);
+  }
 
   void improve_bulk(ImproveReport& report) {
     for (int sweep = 0; sweep < options_.smoothing_sweeps; ++sweep) {
       flip_for_bulk(kBulkFlipBelow, report);
       const std::vector<std::vector<std::uint32_t>> classes = independent_classes();
       std::size_t moved = 0;
-      for (const std::vector<std::uint32_t>& members : classes) {
+      for (std::size_t c = 0; c < classes.size(); ++c) {
+        const std::vector<std::uint32_t>& members = classes[c];
         check_stop();
+        publish("smoothing", c, classes.size());
         moved += tbb::parallel_reduce(
             tbb::blocked_range<std::size_t>(0, members.size(), 256), std::size_t{0},
             [&](const tbb::blocked_range<std::size_t>& r, std::size_t count) {

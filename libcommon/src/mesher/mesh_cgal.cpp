@@ -37,6 +37,7 @@
 
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
+#include "live_progress.hpp"
 #include "mesh_cgal.hpp"
 #include "size_field.hpp"
 #include "voxel_locator.hpp"
@@ -207,17 +208,35 @@ struct Grading {
   std::unique_ptr<SizeField> field;  // set between the two refinements
 };
 
+// Publishes the triangulation's counts for the progress ticker every 1024th
+// size query, from the thread that asks: with one thread the mesher's own
+// (a triangulation is not to be read from another thread while it grows),
+// with several CGAL's workers, through the atomic counts CGAL's own vertex
+// limit reads there. No counts: nothing to do (stderr is not a terminal).
+struct LiveSampler {
+  LiveCounts* counts = nullptr;
+  std::function<void(LiveCounts&)> sample;
+  void tick() const {
+    thread_local unsigned calls = 0;
+    if (counts && (++calls & 1023) == 0) sample(*counts);
+  }
+};
+
 struct CellSize {
   const SizeTables* t;
   const Grading* grading;
+  const LiveSampler* live;
   double operator()(const K::Point_3& p, int, const Index& index) const {
+    live->tick();
     const double size = SizeTables::lookup(t->cell, index, t->fallback);
     return grading->field ? std::min(size, grading->field->at(Point{p.x(), p.y(), p.z()})) : size;
   }
 };
 struct FacetSize {
   const SizeTables* t;
+  const LiveSampler* live;
   double operator()(const K::Point_3&, int, const Index& index) const {
+    live->tick();
     return SizeTables::lookup(t->facet_size, index, t->fallback);
   }
 };
@@ -334,11 +353,13 @@ struct StepCounter {
   std::size_t first_queue = 0;
   std::size_t limit = 0;           // 0: per_first_queue times the first queue size
   std::size_t per_first_queue = 0;
+  LiveCounts* live = nullptr;  // for the progress ticker; may be null
   void step(std::size_t queue) {
     if (steps++ == 0) {
       first_queue = queue;
       if (limit == 0) limit = std::max(kMinOptimiserSteps, per_first_queue * queue);
     }
+    if (live) live->done.store(steps, std::memory_order_relaxed), live->total.store(limit, std::memory_order_relaxed);
     if (steps >= limit) throw StepLimitReached{};
   }
 };
@@ -373,7 +394,7 @@ CGAL::Mesh_optimization_return_code with_step_limit(const char* name, StepCounte
 
 template <class C3t3>
 CGAL::Mesh_optimization_return_code exude_sequential(C3t3& c3t3, double time_limit, const OptimiserSettings& settings,
-                                                    const MessageCallback& note) {
+                                                    const MessageCallback& note, LiveCounts* live) {
   using Criterion = CGAL::Mesh_3::Min_dihedral_angle_criterion<typename C3t3::Triangulation>;
   using Exuder = CGAL::Mesh_3::Slivers_exuder<C3t3, Criterion, ExudeVisitor<C3t3>>;
   const Criterion criterion(settings.sliver_bound, c3t3.triangulation());
@@ -382,12 +403,14 @@ CGAL::Mesh_optimization_return_code exude_sequential(C3t3& c3t3, double time_lim
   StepCounter counter;
   counter.limit = static_cast<std::size_t>(std::max(0, settings.max_iterations));
   counter.per_first_queue = kExudeStepsPerQueued;
+  counter.live = live;
   return with_step_limit("exude", counter, [&] { return exuder(ExudeVisitor<C3t3>{&counter}); }, note);
 }
 
 template <class C3t3>
 CGAL::Mesh_optimization_return_code perturb_sequential(C3t3& c3t3, const Domain& domain, double time_limit,
-                                                      const OptimiserSettings& settings, const MessageCallback& note) {
+                                                      const OptimiserSettings& settings, const MessageCallback& note,
+                                                      LiveCounts* live) {
   using Criterion = CGAL::Mesh_3::Min_dihedral_angle_criterion<typename C3t3::Triangulation>;
   using Perturber = CGAL::Mesh_3::Sliver_perturber<C3t3, Domain, Criterion, PerturbVisitor<C3t3>>;
   const Criterion criterion(settings.sliver_bound, c3t3.triangulation());
@@ -396,6 +419,7 @@ CGAL::Mesh_optimization_return_code perturb_sequential(C3t3& c3t3, const Domain&
   for (auto* p : CGAL::default_perturbation_vector(c3t3, domain, criterion)) perturber.add_perturbation(p);
   perturber.set_time_limit(time_limit);
   StepCounter counter;
+  counter.live = live;
   counter.limit = settings.max_iterations > 0 ? static_cast<std::size_t>(settings.max_iterations)
                                               : std::max(kMinOptimiserSteps, kPerturbStepsPerVertex *
                                                                                  c3t3.triangulation().number_of_vertices());
@@ -647,8 +671,8 @@ struct PlacedBall {
 class BallPlacement {
  public:
   BallPlacement(const Domain& domain, const EdgeSize& size, double minimal_size, const std::atomic<bool>* stop,
-                std::size_t max_balls)
-      : domain_(domain), size_(size), minimal_size_(minimal_size), stop_(stop), max_balls_(max_balls) {}
+                std::size_t max_balls, LiveCounts* live = nullptr)
+      : domain_(domain), size_(size), minimal_size_(minimal_size), stop_(stop), max_balls_(max_balls), live_(live) {}
 
   // Lays the balls out until CGAL's rules hold or max_rounds; the number
   // of rounds, and whether CGAL's refine_balls would change nothing.
@@ -687,6 +711,7 @@ class BallPlacement {
   // Throws PlacementStopped when the run is to stop or `more` balls would pass the limit.
   void check_stop(std::size_t more) const {
     if (stop_ && stop_->load(std::memory_order_relaxed)) throw PlacementStopped{false};
+    if (live_) live_->vertices.store(balls.size(), std::memory_order_relaxed);
     if (max_balls_ != 0 && balls.size() + more >= max_balls_) throw PlacementStopped{true};
   }
   static double inserted_radius(double weight) { return std::sqrt(weight * CGAL::Mesh_3::internal::weight_modifier); }
@@ -1055,6 +1080,7 @@ class BallPlacement {
   double minimal_size_;
   const std::atomic<bool>* stop_;
   std::size_t max_balls_;  // 0: none
+  LiveCounts* live_;       // balls so far, for the progress line; may be null
   std::vector<Corner> corners_;
   std::map<K::Point_3, int> corner_at_;
   std::vector<Curve> curves_;
@@ -1083,16 +1109,16 @@ struct PlacementReport {
 template <class Tag>
 PlacementReport protect_placed(C3t3Of<Tag>& c3t3, const Domain& domain, const EdgeSize& size, double minimal_size,
                                std::size_t max_vertices, CGAL::Mesh_error_code* error, std::atomic<bool>* stop,
-                               bool verify) {
+                               bool verify, LiveCounts* live) {
   PlacementReport report;
 #ifndef GEOTET_OWN_BALL_PLACEMENT
-  (void)c3t3, (void)domain, (void)size, (void)minimal_size, (void)max_vertices, (void)error, (void)stop, (void)verify;
+  (void)c3t3, (void)domain, (void)size, (void)minimal_size, (void)max_vertices, (void)error, (void)stop, (void)verify, (void)live;
   return report;
 #else
   using C3t3 = C3t3Of<Tag>;
   using Tr = typename C3t3::Triangulation;
   using Vertex_handle = typename C3t3::Vertex_handle;
-  BallPlacement placement(domain, size, minimal_size, stop, max_vertices);
+  BallPlacement placement(domain, size, minimal_size, stop, max_vertices, live);
   std::pair<int, bool> outcome;
   try {
     outcome = placement.place(kPlacementRounds);
@@ -1197,19 +1223,38 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   auto c3t3_owner = std::make_unique<C3t3>();
   C3t3& c3t3 = *c3t3_owner;
   CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
+  constexpr bool parallel = std::is_same_v<Tag, CGAL::Parallel_tag>;
+
+  // What the progress line shows while CGAL works (live_progress.hpp).
+  LiveCounts live;
+  const LiveSampler sampler{run.live_progress ? &live : nullptr, [&c3t3](LiveCounts& counts) {
+                              const Tr& tr = c3t3.triangulation();
+                              if constexpr (parallel)
+                                counts.vertices.store(tr.tds().vertices().approximate_size(), std::memory_order_relaxed);
+                              else
+                                counts.vertices.store(tr.number_of_vertices(), std::memory_order_relaxed);
+                              counts.tetrahedra.store(c3t3.number_of_cells_in_complex(), std::memory_order_relaxed);
+                            }};
+  const auto phase_limit = [&options](const char* phase) {
+    const auto it = options.phase_time_limits.find(phase);
+    return it != options.phase_time_limits.end() ? it->second : 0.0;
+  };
 
   // 1. Protection of the feature curves, with a floor on the ball sizes (the
   // minimal_size make_mesh_3 does not pass in 5.5), so that it terminates.
   auto start = Clock::now();
   report(run.progress, "protection", 0.0, std::to_string(result.feature_curves) + " curves");
   PlacementReport placement;
-  if (!options.cgal_ball_placement)
-    placement = protect_placed<Tag>(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices,
-                                    &error, &run.stop, options.verify_ball_placement);
-  if (!placement.placed) {
-    ProtectOf<Tag> protect(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices, &error,
-                           &run.stop);
-    protect(true);
+  {
+    const PhaseTicker ticker(run.live_progress, run.progress, "protection", live, 0, phase_limit("protection"));
+    if (!options.cgal_ball_placement)
+      placement = protect_placed<Tag>(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices,
+                                      &error, &run.stop, options.verify_ball_placement, &live);
+    if (!placement.placed) {
+      ProtectOf<Tag> protect(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices, &error,
+                             &run.stop);
+      protect(true);
+    }
   }
   // After CGAL's own ball placement, a radius-edge bound under 3 let CGAL 5.5
   // leave surface triangles with a vertex off the surface (measured on the
@@ -1222,9 +1267,9 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
     run.note("refinement: radius-edge bound " + format_number(radius_edge) + " after CGAL's ball placement (not " +
              format_number(options.radius_edge) + ")");
   const Criteria criteria(typename Criteria::Edge_criteria(EdgeSize{&sizes}),
-                          typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes},
+                          typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes, &sampler},
                                                             FacetDistance{&sizes}),
-                          typename Criteria::Cell_criteria(radius_edge, CellSize{&sizes, &grading}));
+                          typename Criteria::Cell_criteria(radius_edge, CellSize{&sizes, &grading, &sampler}));
   if (run.note) {
     if (!placement.placed)
       run.note(std::string("protection: balls placed by CGAL, one by one") +
@@ -1273,13 +1318,17 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   // 63k at 0.51 / 0.74 with --grade 0.3: it misses the smaller triangles of
   // curved surfaces. The second refinement's rescan costs about a second on
   // A1.)
+  live.reset();
+  auto refinement_ticker = std::make_unique<PhaseTicker>(run.live_progress, run.progress, "refinement", live, run.plan.expected_vertices,
+                                                         phase_limit("refinement"));
   if (grading.rate > 0) {
     refine(Criteria(typename Criteria::Edge_criteria(EdgeSize{&sizes}),
-                    typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes}, FacetDistance{&sizes}),
+                    typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes, &sampler}, FacetDistance{&sizes}),
                     typename Criteria::Cell_criteria(0, 0.0)));
     grading.field = surface_size_field(c3t3, grading.rate);
   }
   refine(criteria);
+  refinement_ticker.reset();  // before the phase's last line
   record_phase(result, c3t3, "refinement", start, run);
 
   // 3. Optimisers, in CGAL's order, each within its own limit and the budget.
@@ -1292,7 +1341,12 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
     if (budget_binds) limit = budget;
     start = Clock::now();
     report(run.progress, name, 0.0);
-    const CGAL::Mesh_optimization_return_code code = call(limit);
+    live.reset();
+    CGAL::Mesh_optimization_return_code code;
+    {
+      const PhaseTicker ticker(run.live_progress, run.progress, name, live, 0, limit);
+      code = call(limit);
+    }
     if (code == CGAL::TIME_LIMIT_REACHED && budget_binds) throw MeshStopped{name, false};
     record_phase(result, c3t3, name, start, run, outcome_name(code));
   };
@@ -1307,14 +1361,13 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   });
   // The parallel perturber and exuder call no visitor: without a time limit
   // they get CGAL's default, the refinement time.
-  constexpr bool parallel = std::is_same_v<Tag, CGAL::Parallel_tag>;
   const double refinement_seconds = std::max(1.0, result.phases.back().seconds);
   optimise("perturb", options.perturb, [&](double limit) {
     if constexpr (parallel)
       return CGAL::perturb_mesh_3(c3t3, domain, P::time_limit = limit > 0 ? limit : refinement_seconds,
                                   P::sliver_bound = options.perturb.sliver_bound);
     else
-      return perturb_sequential(c3t3, domain, limit, options.perturb, run.note);
+      return perturb_sequential(c3t3, domain, limit, options.perturb, run.note, &live);
   });
   // CGAL 5.5's parallel exuder can run far past its time limit (measured on
   // the faulted testdata model at cell size 4.5: over 10 minutes with a 3 s
@@ -1327,7 +1380,7 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
     if constexpr (parallel)
       return CGAL::exude_mesh_3(c3t3, P::time_limit = limit, P::sliver_bound = options.exude.sliver_bound);
     else
-      return exude_sequential(c3t3, limit, options.exude, run.note);
+      return exude_sequential(c3t3, limit, options.exude, run.note, &live);
   });
 
   // No remove_isolated_vertices() as make_mesh_3 does in parallel: it took 0.6 s

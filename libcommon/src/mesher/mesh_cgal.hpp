@@ -40,6 +40,7 @@ struct CgalRun {
   std::atomic<bool>& stop;
   std::function<double()> remaining_seconds;  // of the time budget; infinity when there is none
   ProgressCallback progress;
+  bool live_progress = false;  // the caller shows progress: publish counts while CGAL works
   MessageCallback note;
   Background* background = nullptr;  // for work after the mesh is out; none: done in place
 };

@@ -24,6 +24,7 @@
 #include "geotet/mesher.hpp"
 #include "geotet/quality.hpp"
 #include "geotet/validate.hpp"
+#include "live_progress.hpp"
 #include "mesh_cgal.hpp"
 
 namespace geotet {
@@ -176,11 +177,28 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
   std::size_t corners = 0, close = 0, resolved_close = 0;
   const Problem* sharpest = nullptr;
   const Problem* closest = nullptr;
+  // A kind of place: one warning with its count and its worst places (the
+  // smallest angle, gap or length); each place is also a note (-v).
+  struct Kind {
+    std::string what;         // "feature corners where ...", plural
+    std::string what_one;     // the same for one place
+    std::string consequence;  // what it does to the mesh, from the worst place
+    std::vector<std::pair<const Problem*, std::string>> places;  // with the value as shown
+    std::size_t unseen = 0;   // past what the validator kept
+  };
+  std::vector<Kind> kinds;
+  auto kind_of = [&kinds](const std::string& what, const std::string& what_one) -> Kind& {
+    for (Kind& k : kinds)
+      if (k.what == what) return k;
+    return kinds.emplace_back(Kind{what, what_one, {}, {}, 0});
+  };
   for (const Check check : {Check::feature_corner, Check::close_curves, Check::near_tangent, Check::short_feature_edge}) {
-    std::size_t listed = 0, more = 0;
+    Kind* last = nullptr;
     for (const Problem& p : report[check].problems) {
       const double size = size_near(p);
       std::string m = "hard place at " + format_point(p.where) + " (" + surfaces(p) + "): ";
+      Kind* kind = nullptr;
+      std::string value;
       if (check == Check::feature_corner) {
         // Two curves at angle a are closer than the size h within h / (2 sin(a/2)) of the corner,
         // where protecting balls shrink to the floor.
@@ -192,6 +210,13 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
         ++corners;
         if (!sharpest || p.value < sharpest->value) sharpest = &p;
         places.angle_bound.push_back({p.where, reach});
+        const std::string under = " under " + fixed(options.corner_angle, 0) + " degrees";
+        kind = &kind_of("feature corners where curves meet" + under, "feature corner where curves meet" + under);
+        value = fixed(p.value, 2) + " degrees";
+        if (sharpest == &p)
+          kind->consequence = "within " + format_number(reach) + " of the sharpest corner the curves are closer than the curve size " +
+                              format_number(size) + ", so protection shrinks to the floor " +
+                              format_number(plan.edge_min_size) + " there and slivers are likely (--edge-min-size sets the floor)";
       } else if (check == Check::close_curves) {
         if (p.value >= size) continue;  // the validator's distance is the largest size anywhere
         m += "feature curves run " + format_number(p.value) + " apart, closer than the curve size " +
@@ -200,7 +225,7 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
         ++close;
         if (!closest || p.value < closest->value) closest = &p;
         // Balls can shrink that far (the floor is below half the gap): a
-        // thin layer's traces, resolved at a cost. A note each, one warning in all.
+        // thin layer's traces, resolved at a cost. A note each, one line in all.
         if (p.value / 2 >= plan.edge_min_size) {
           places.notes.push_back(std::move(m));
           ++resolved_close;
@@ -208,29 +233,55 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
         }
         m += "; the protecting-ball floor " + format_number(plan.edge_min_size) +
              " is larger than that, so the two curves' balls overlap and protection may not finish there";
+        const std::string closer = " closer than twice the protecting-ball floor " + format_number(plan.edge_min_size);
+        kind = &kind_of("pairs of feature curves" + closer, "pair of feature curves" + closer);
+        value = format_number(p.value) + " apart";
+        kind->consequence = "the two curves' balls overlap there and protection may not finish (trim the curves, "
+                            "or a smaller --edge-min-size)";
       } else if (check == Check::near_tangent) {
         // The wedge is thinner than the size within h / (2 sin(a/2)) of the junction, like a corner.
         places.angle_bound.push_back({p.where, size / (2 * std::sin(p.value * M_PI / 360))});
         m += "surfaces meet at " + fixed(p.value, 2) +
              " degrees along a junction: no tetrahedron in that wedge can have a dihedral angle above it";
+        kind = &kind_of("junctions where surfaces meet at small angles", "junction where surfaces meet at a small angle");
+        value = fixed(p.value, 2) + " degrees";
+        kind->consequence = "no tetrahedron in such a wedge can have a dihedral angle above the surfaces' angle";
       } else {
         m += "a feature edge of " + format_number(p.value) + " is shorter than the curve size " + format_number(size);
-        if (p.value < plan.edge_min_size)
+        value = format_number(p.value) + " long";
+        if (p.value < plan.edge_min_size) {
           m += " and than the protecting-ball floor " + format_number(plan.edge_min_size) +
                ": protection will not resolve it, the mesh follows the curve there within the floor";
-        else
+          const std::string shorter = " shorter than the protecting-ball floor " + format_number(plan.edge_min_size);
+          kind = &kind_of("feature edges" + shorter, "feature edge" + shorter);
+          kind->consequence = "protection will not resolve them; the mesh follows the curves there within the floor";
+        } else {
           m += ": protection shrinks to about its length there";
+          kind = &kind_of("feature edges shorter than the curve size", "feature edge shorter than the curve size");
+          kind->consequence = "protection shrinks to about their length there";
+        }
       }
-      if (listed++ < kHardPlacesListed)
-        places.messages.push_back(std::move(m));
-      else
-        ++more;
+      kind->places.emplace_back(&p, value);
+      places.notes.push_back(std::move(m));
+      last = kind;
     }
     // Problems past what the validator kept are counted, not seen: all but close curves are places.
-    if (check != Check::close_curves) more += report[check].count - report[check].problems.size();
-    if (more > 0)
-      places.messages.push_back(std::to_string(more) + " more " + to_string(check) +
-                                " places (geo-validate lists them all)");
+    if (check != Check::close_curves && last) last->unseen += report[check].count - report[check].problems.size();
+  }
+  for (Kind& kind : kinds) {
+    std::stable_sort(kind.places.begin(), kind.places.end(),
+                     [](const auto& a, const auto& b) { return a.first->value < b.first->value; });
+    const std::size_t count = kind.places.size() + kind.unseen;
+    std::string m = "hard places: " + std::to_string(count) + " " + (count == 1 ? kind.what_one : kind.what) + " (";
+    const std::size_t shown = std::min(kHardPlacesListed, kind.places.size());
+    m += shown == count ? "" : shown == 1 ? "the worst: " : "the worst " + std::to_string(shown) + ": ";
+    for (std::size_t i = 0; i < shown; ++i) {
+      const Problem& p = *kind.places[i].first;
+      m += (i ? "; " : "") + kind.places[i].second + " at " + format_point(p.where) + " on " + surfaces(p);
+    }
+    m += "): " + kind.consequence;
+    if (count > shown) m += kind.unseen ? " (geo-validate lists them all)" : " (-v lists them all)";
+    places.messages.push_back(std::move(m));
   }
   if (resolved_close > 0)
     places.messages.push_back(std::to_string(resolved_close) + " pair" + (resolved_close == 1 ? "" : "s") +
@@ -425,8 +476,14 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (warn) warn(m);
   for (const std::string& m : places.notes)
     if (note) note(m);
-  for (const std::string& m : thin_pieces(complex, index, samples, plan))
-    if (warn) warn(m);
+  // The thinnest few as warnings, the rest counted (and listed at -v).
+  const std::vector<std::string> thin = thin_pieces(complex, index, samples, plan);
+  for (std::size_t i = 0; i < thin.size(); ++i)
+    if (i < kHardPlacesListed ? static_cast<bool>(warn) : static_cast<bool>(note))
+      (i < kHardPlacesListed ? warn : note)(thin[i]);
+  if (thin.size() > kHardPlacesListed && warn)
+    warn(std::to_string(thin.size() - kHardPlacesListed) + " more pieces of strata are thinner than the facet distance "
+         "there (-v lists them)");
 
   const std::vector<PatchSource> patches = patch_sources(complex);
   const std::size_t limit = vertex_limit(options, plan);
@@ -439,7 +496,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   const auto mesh_and_improve = [&](MeshOptions run_options) {
     run_options.max_vertices = limit;
     const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
-                              [&watchdog] { return watchdog.remaining(); }, tracked, note, &background};
+                              [&watchdog] { return watchdog.remaining(); }, tracked, static_cast<bool>(progress), note,
+                              &background};
     try {
       const auto cgal_start = std::chrono::steady_clock::now();
       detail::run_cgal_mesher(run, result);
@@ -463,7 +521,10 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       report(tracked, "improve", 0.0);
       ImproveOptions improvement = options.improvement;
       improvement.stop = &stop;  // the watchdog's: the run's time limit and --time-limit improve=S
+      LiveCounts live;
+      improvement.live = &live;
       try {
+        const detail::PhaseTicker ticker(static_cast<bool>(progress), tracked, "improve", live, 0, watchdog.phase_limit("improve"));
         result.improvement = improve_mesh(result.mesh, &index, improvement);
       } catch (const ImproveStopped&) {
         throw RejectedError("", "meshing stopped during improve: " +

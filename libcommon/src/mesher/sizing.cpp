@@ -455,7 +455,7 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
     g.thin.push_back({t.distance, t.weight, facet_distance, t.from});
     g.thin_area += t.weight;
   }
-  std::vector<std::string> messages;
+  std::vector<std::pair<double, std::string>> found;  // thickness over facet distance, message
   for (auto& [key, g] : groups) {
     const auto& [id, a, b] = key;
     if (g.thin_area < kThinPieceShare * stratum_area[id]) continue;
@@ -472,7 +472,8 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
     const std::string between = a == b ? "between two sheets of '" + complex.surfaces[a].name + "'"
                                        : "between '" + complex.surfaces[a].name + "' and '" +
                                              complex.surfaces[b].name + "'";
-    messages.push_back(
+    found.emplace_back(
+        median->distance / median->facet_distance,
         stratum_label(complex, id) + " is only about " + format_number(median->distance) + " thick " + between +
         " over " + format_number(100 * g.thin_area / stratum_area[id]) + " percent of its boundary, near " +
         format_point(median->from) + ": the facet distance " + format_number(median->facet_distance) +
@@ -480,6 +481,10 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
         "cannot separate the two surfaces there; --facet-distance " + complex.surfaces[b].name + "=" +
         format_number(median->distance * kDistancePerThickness) + " resolves it, at the cost of many more tetrahedra");
   }
+  // The thinnest for its facet distance first.
+  std::stable_sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<std::string> messages;
+  for (auto& f : found) messages.push_back(std::move(f.second));
   return messages;
 }
 
