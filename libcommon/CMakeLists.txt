@@ -19,6 +19,7 @@ add_library(geotet_common STATIC
   src/flac3d.cpp
   src/vtu.cpp
   src/quality.cpp
+  src/fidelity_surfaces.cpp
   src/conform/conform.cpp
   src/conform/cells.cpp
   src/conform/conform_report.cpp

@@ -632,6 +632,8 @@ std::vector<RequirementResult> evaluate(const std::vector<Requirement>& requirem
 bool FidelityReport::ok() const {
   for (const StratumFidelity& s : strata)
     if (!s.failures.empty()) return false;
+  for (const SurfaceFidelity& s : surfaces)
+    if (!s.failures.empty()) return false;
   return true;
 }
 
@@ -793,6 +795,8 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
     }
   }
 
+  if (!mesh.triangles.empty()) report.surfaces = surface_fidelity(mesh, model, diagonal, options, report.notes);
+
   for (StratumFidelity& s : report.strata) {
     const Subdomain* sub = model.find_subdomain(s.id);
     const auto named = mesh.subdomain_names.find(s.id);
@@ -850,10 +854,14 @@ void collect_failures(QualityReport& report) {
   if (s.crowded_faces > 0)
     report.failures.push_back(report.mesh + ": " + std::to_string(s.crowded_faces) +
                               " faces are shared by three or more tetrahedra: the tetrahedra overlap");
-  if (report.fidelity)
+  if (report.fidelity) {
     for (const StratumFidelity& s : report.fidelity->strata)
       for (const std::string& f : s.failures)
         report.failures.push_back("stratum " + std::to_string(s.id) + quoted_name(s.name) + ": " + f);
+    for (const SurfaceFidelity& s : report.fidelity->surfaces)
+      for (const std::string& f : s.failures)
+        report.failures.push_back("surface " + std::to_string(s.id) + quoted_name(s.name) + ": " + f);
+  }
   for (const RequirementResult& r : report.requirements)
     if (!r.passed) report.failures.push_back("--require '" + r.requirement.text + "': " + r.message);
 }
@@ -949,6 +957,18 @@ void write_quality_text(std::ostream& out, const QualityReport& r) {
     }
     out << "  all surface vertices: " << f.surface_vertices << ", max distance " << num(f.max_distance, 4)
         << ", mean " << num(f.mean_distance, 4) << "\n";
+    if (!f.surfaces.empty()) {
+      out << "  Surfaces against their own (vertices, centroids, edge midpoints; limit "
+          << (f.options.max_surface_distance >= 0 ? num(f.options.max_surface_distance) + " of the diagonal"
+                                                  : std::string("none, --max-surface-distance sets one"))
+          << ")\n";
+      out << "  " << pad("surface", 24, true) << pad("triangles", 10) << pad("max dist", 11) << pad("mean dist", 11)
+          << "  " << pad("worst at", 36, true) << "  status\n";
+      for (const SurfaceFidelity& s : f.surfaces)
+        out << "  " << pad(std::to_string(s.id) + quoted_name(s.name), 24, true) << pad(std::to_string(s.triangles), 10)
+            << pad(num(s.max_distance, 4), 11) << pad(num(s.mean_distance, 4), 11) << "  "
+            << pad(format_point(s.worst), 36, true) << "  " << (s.failures.empty() ? "ok" : "FAIL") << "\n";
+    }
     for (const std::string& note : f.notes) out << "  note: " << note << "\n";
     out << "\n";
   }
@@ -1116,6 +1136,17 @@ void write_group_json(JsonWriter& j, const GroupQuality& g) {
 
 }  // namespace
 
+namespace {
+// "passed" and the "failures" that decide it.
+void write_verdict(JsonWriter& j, const std::vector<std::string>& failures) {
+  j.field("passed", failures.empty());
+  j.key("failures");
+  j.begin_array();
+  for (const std::string& x : failures) j.value(x);
+  j.end_array();
+}
+}  // namespace
+
 void write_quality_json(std::ostream& out, const QualityReport& r) {
   JsonWriter j(out);
   j.begin_object();
@@ -1178,6 +1209,9 @@ void write_quality_json(std::ostream& out, const QualityReport& r) {
     j.field("diagonal", f.diagonal);
     j.field("max_volume_error", f.options.max_volume_error);
     j.field("max_distance_limit", f.options.max_distance);
+    j.key("max_surface_distance_limit");
+    if (f.options.max_surface_distance >= 0) j.value(f.options.max_surface_distance);
+    else j.null();
     j.field("surface_vertices", f.surface_vertices);
     j.field("max_distance", f.max_distance);
     j.field("mean_distance", f.mean_distance);
@@ -1197,11 +1231,24 @@ void write_quality_json(std::ostream& out, const QualityReport& r) {
       j.field("surface_vertices", s.surface_vertices);
       j.field("max_distance", s.max_distance);
       j.field("mean_distance", s.mean_distance);
-      j.field("passed", s.failures.empty());
-      j.key("failures");
+      write_verdict(j, s.failures);
+      j.end_object();
+    }
+    j.end_array();
+    j.key("surfaces");
+    j.begin_array();
+    for (const SurfaceFidelity& s : f.surfaces) {
+      j.begin_object();
+      j.field("id", s.id);
+      j.name_field("name", s.name);
+      j.field("triangles", s.triangles);
+      j.field("max_distance", s.max_distance);
+      j.field("mean_distance", s.mean_distance);
+      j.key("worst");
       j.begin_array();
-      for (const std::string& x : s.failures) j.value(x);
+      for (double x : s.worst) j.value(x);
       j.end_array();
+      write_verdict(j, s.failures);
       j.end_object();
     }
     j.end_array();

@@ -244,6 +244,34 @@ expect_in err "--max-distance 0.01"
 expect_not_in err "--max-volume-error"
 run 0 geo-quality -o /dev/null --against cube.gtc --max-distance 0.05 shifted.mesh
 
+# ...surfaces are measured against their own: the cube's are on them; the
+# hardcorner model's 1-degree wedge between its faults, which geo-mesh's
+# defaults do not resolve, puts triangles of fault_a off fault_a (on
+# fault_b, where the vertex check against any surface sees nothing)...
+# The cube's mesh names no surfaces: measured by its vertices only, and a note says so.
+run 0 geo-quality --against cube.gtc cube.mesh --max-surface-distance 1e-9 --format json -o cube.json
+python3 - cube.json <<'PY'
+import json, sys
+f = json.load(open(sys.argv[1]))["fidelity"]
+assert f["max_surface_distance_limit"] == 1e-9, f["max_surface_distance_limit"]
+assert f["surfaces"] == [], f["surfaces"]
+assert any("of the mesh has no name" in n for n in f["notes"]), f["notes"]
+PY
+run 0 geo-mesh "$TESTDATA/hardcorner.gtc" -o wedge.mesh
+run 0 geo-quality --against "$TESTDATA/hardcorner.gtc" wedge.mesh -o wedge.txt
+expect_in wedge.txt "Surfaces against their own (vertices, centroids, edge midpoints; limit none"
+python3 - wedge.txt <<'PY'
+import re, sys
+rows = {m.group(1): float(m.group(2)) for m in re.finditer(r"^  \d+ '(\w+)'\s+\d+\s+(\S+)", open(sys.argv[1]).read(), re.M)}
+assert rows["fault_a"] > 0.002 and rows["fault_b"] > 0.002, rows
+assert rows["top"] < 1e-9 and rows["bottom"] < 1e-9, rows  # planes, on them
+PY
+run 1 geo-quality --against "$TESTDATA/hardcorner.gtc" wedge.mesh --max-surface-distance 0.002 -o /dev/null
+expect_in err "surface 9 'fault_a': its triangles are up to"
+expect_in err "away from the model's surface, at ("
+expect_in err "more than --max-surface-distance 0.002"
+expect_not_in err "'top'"
+
 # ...and a model without labels is a usage error.
 sed 's/FRONT 0 BACK 1/FRONT -1 BACK -1/' cube.gtc > unlabelled.gtc
 run 2 geo-quality --against unlabelled.gtc cube.mesh

@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
                  "With --against: largest distance of a boundary vertex to the model, relative to its bounding-box diagonal")
       ->check(geotet::cli::number_in(0, HUGE_VAL))
       ->default_val(0.01);
+  app.add_option("--max-surface-distance", fidelity.max_surface_distance,
+                 "With --against: largest distance of a point of a surface triangle (vertex, centroid, edge midpoint) "
+                 "to its own surface of the model, relative to the diagonal (default: reported, no limit)")
+      ->check(geotet::cli::number_in(0, HUGE_VAL));
   app.add_option("--max-elements", max_elements, "Refuse meshes with more vertices or elements than this")
       ->check(geotet::cli::count_at_least(1))
       ->default_val(max_elements);

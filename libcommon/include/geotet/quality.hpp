@@ -120,9 +120,29 @@ struct StratumFidelity {
   std::vector<std::string> failures;
 };
 
+// The mesh's triangles of one surface against that surface of the model
+// (not any surface: a triangle across an unresolved wedge has its vertices
+// on two surfaces, and its centroid and edge midpoints on neither).
+struct SurfaceFidelity {
+  int id = 0;            // the mesh's surface id (triangle ref)
+  std::string name;      // the model surface it was measured against
+  std::size_t triangles = 0;
+  double max_distance = 0;   // over vertices, centroids and edge midpoints, relative to the diagonal
+  double mean_distance = 0;  // of the centroids
+  Point worst{0, 0, 0};      // where the largest distance is
+  std::vector<std::string> failures;
+};
+
 struct FidelityOptions {
   double max_volume_error = 0.01;
   double max_distance = 0.01;
+  // For SurfaceFidelity: the points of a surface triangle, relative to the
+  // diagonal; negative: measured and reported, not a failure. Not a failure
+  // by default yet: geo-mesh's own default meshes of testdata/faulted (a
+  // triangle of h4 with a vertex on h3, where the 2-thick layer meets the
+  // fault: 0.014) and testdata/hardcorner (the 1-degree wedge: 0.0048) would
+  // fail any limit that catches an unresolved wedge.
+  double max_surface_distance = -1;
 };
 
 struct FidelityReport {
@@ -133,6 +153,7 @@ struct FidelityReport {
   double max_distance = 0;          // relative, over all surface vertices
   double mean_distance = 0;
   std::vector<StratumFidelity> strata;  // by id
+  std::vector<SurfaceFidelity> surfaces;  // by mesh surface id
   std::vector<std::string> notes;       // things not measured, and why
   bool ok() const;
 };
@@ -142,6 +163,12 @@ struct FidelityReport {
 // are unknown.
 std::vector<std::pair<int, double>> enclosed_volumes(const SurfaceComplex& model);
 FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, const FidelityOptions& options = {});
+// The SurfaceFidelity of each surface of the mesh (check_fidelity calls it).
+// A mesh surface is the model's of the same name (geo-mesh writes the
+// names); one without a name or with a name the model lacks is left out,
+// with a note.
+std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, double diagonal,
+                                              const FidelityOptions& options, std::vector<std::string>& notes);
 
 // --require: [SUBDOMAIN:]NAME[.STAT] OP NUMBER.
 enum class CompareOp { lt, le, gt, ge, eq, ne };

@@ -1,0 +1,104 @@
+// geo-quality --against: each surface of the mesh against its own surface of
+// the model, at the triangles' vertices, centroids and edge midpoints.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "geotet/geometry.hpp"
+#include "geotet/quality.hpp"
+#include "geotet/spatial.hpp"
+
+namespace geotet {
+
+namespace {
+
+std::string relative(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", x);
+  return text;
+}
+
+// The model surface of a mesh surface id, by name, or -1. Not by number:
+// other tools number surfaces their own way (a hand-made mesh may give one
+// ref to several surfaces), and a wrong match would fail a good mesh.
+int model_surface_of(int id, const TetMesh& mesh, const std::map<std::string, std::uint32_t>& by_name) {
+  const auto named = mesh.surface_names.find(id);
+  if (named == mesh.surface_names.end()) return -1;
+  const auto it = by_name.find(named->second);
+  return it != by_name.end() ? static_cast<int>(it->second) : -1;
+}
+
+}  // namespace
+
+std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, double diagonal,
+                                              const FidelityOptions& options, std::vector<std::string>& notes) {
+  std::map<std::string, std::uint32_t> by_name;
+  for (std::uint32_t s = 0; s < model.surfaces.size(); ++s) by_name.emplace(model.surfaces[s].name, s);
+  std::map<int, std::vector<std::uint32_t>> triangles_of;  // by mesh surface id, in file order
+  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
+    triangles_of[t < mesh.triangle_refs.size() ? mesh.triangle_refs[t] : 0].push_back(t);
+
+  std::vector<SurfaceFidelity> result;
+  for (const auto& [id, list] : triangles_of) {
+    const int surface = model_surface_of(id, mesh, by_name);
+    if (surface < 0) {
+      const auto named = mesh.surface_names.find(id);
+      notes.push_back("surface " + std::to_string(id) +
+                      (named != mesh.surface_names.end() ? " '" + named->second + "' of the mesh is no surface of the model"
+                                                         : " of the mesh has no name") +
+                      ": its " + std::to_string(list.size()) +
+                      " triangles were measured only by their vertices, against any surface");
+      continue;
+    }
+    std::vector<Triangle> own;
+    for (const Part& part : model.surfaces[surface].parts)
+      for (const Triangle& t : part.triangles)
+        if (norm(area_normal(model.vertices[t[0]], model.vertices[t[1]], model.vertices[t[2]])) > 0) own.push_back(t);
+    if (own.empty()) continue;
+    const TriangleSearch search(model.vertices, own);
+    // Each triangle's worst point and its centroid's distance, in its own slot: the same sums on any thread count.
+    std::vector<std::pair<double, Point>> worst(list.size());
+    std::vector<double> centroid(list.size());
+    const auto measure = [&](std::size_t i) {
+      const Triangle& t = mesh.triangles[list[i]];
+      const Point &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+      const std::array<Point, 7> points{a, b, c, (1.0 / 3) * (a + b + c), 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)};
+      worst[i] = {-1, a};
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        const double d = std::sqrt(search.closest(points[k]).squared_distance) / diagonal;
+        if (k == 3) centroid[i] = d;
+        if (d > worst[i].first) worst[i] = {d, points[k]};
+      }
+    };
+    measure(0);  // builds the search structures before the threads share them
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(1, list.size(), 256),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) measure(i);
+                      });
+    SurfaceFidelity f;
+    f.id = id;
+    f.name = model.surfaces[surface].name;
+    f.triangles = list.size();
+    double sum = 0;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (worst[i].first > f.max_distance) f.max_distance = worst[i].first, f.worst = worst[i].second;
+      sum += centroid[i];
+    }
+    f.mean_distance = sum / static_cast<double>(list.size());
+    if (options.max_surface_distance >= 0 && f.max_distance > options.max_surface_distance)
+      f.failures.push_back("its triangles are up to " + relative(f.max_distance) + " of the bounding-box diagonal (" +
+                           relative(f.max_distance * diagonal) + ") away from the model's surface, at " +
+                           format_point(f.worst) + ", more than --max-surface-distance " +
+                           relative(options.max_surface_distance) +
+                           ": the mesh does not follow the surface there (a wedge or pinch-out the mesh does not "
+                           "resolve? a smaller --facet-distance there)");
+    result.push_back(std::move(f));
+  }
+  return result;
+}
+
+}  // namespace geotet
