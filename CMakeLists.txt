@@ -39,6 +39,14 @@ endif()
 # Every dependency comes from Debian 12's packages (scripts/install-deps.sh installs them).
 find_package(CLI11 2.1 REQUIRED CONFIG)
 find_package(CGAL 5.5 REQUIRED)
+# The mesher drives CGAL 5.5's Mesh_3 below its documented interface (our
+# protecting-ball layout, the optimisers' classes, constants copied from its
+# headers: libcommon/src/mesher/mesh_cgal.cpp), so another CGAL is refused
+# here rather than failing to compile or, worse, meshing differently.
+if(CGAL_VERSION VERSION_LESS 5.5 OR CGAL_VERSION VERSION_GREATER_EQUAL 5.6)
+  message(FATAL_ERROR "GeoTet supports CGAL 5.5.x (Debian 12 has 5.5.1); found CGAL ${CGAL_VERSION}. "
+                      "docs/DEVELOPING.md says what a move to another CGAL takes.")
+endif()
 find_package(TBB REQUIRED CONFIG)
 find_package(Eigen3 REQUIRED CONFIG)
 find_package(OpenMesh REQUIRED CONFIG)

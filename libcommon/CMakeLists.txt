@@ -34,6 +34,7 @@ add_library(geotet_common STATIC
   src/formats/stl.cpp
   src/formats/ply.cpp
   src/formats/vtk_polydata.cpp
+  src/formats/vtk_size_checks.cpp
 )
 target_include_directories(geotet_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(geotet_common PUBLIC GEOTET_VERSION="${PROJECT_VERSION}")

@@ -390,7 +390,7 @@ VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool
 TetMesh read_vtu(const std::string& content, const std::string& label, const MeshReadOptions& options,
                  MeshReadReport* report) {
   if (content.empty()) throw ParseError(label, "the file is empty; expected a VTK XML unstructured grid (.vtu)");
-  formats::XmlCountCheck(content, label, options.max_elements).run();  // VTK allocates what the file declares
+  formats::check_xml_vtk_sizes(content, label, options.max_elements);  // VTK allocates what the file declares
   vtkNew<vtkXMLUnstructuredGridReader> reader;
   reader->ReadFromInputStringOn();
   reader->SetInputString(content);

@@ -121,7 +121,7 @@ vtkSmartPointer<vtkPolyData> read_with_vtk_checked(const std::string& content, b
   VtkMessageCapture capture;
   vtkSmartPointer<vtkPolyData> output;
   if (xml) {
-    XmlCountCheck(content, label, options.max_elements).run();
+    check_xml_vtk_sizes(content, label, options.max_elements);
     vtkNew<vtkXMLPolyDataReader> reader;
     reader->ReadFromInputStringOn();
     reader->SetInputString(content);
@@ -136,7 +136,7 @@ vtkSmartPointer<vtkPolyData> read_with_vtk_checked(const std::string& content, b
       capture.throw_if_failed(label, "is it a legacy VTK file?");
       throw ParseError(label, "the legacy VTK file holds no POLYDATA dataset; only surfaces (DATASET POLYDATA) can be read");
     }
-    LegacyLayoutCheck(content, label, options.max_elements).run();
+    check_legacy_vtk_sizes(content, label, options.max_elements);
     reader->Update();
     capture.throw_if_failed(label, "is it a complete legacy VTK PolyData file? Export it again, or check its end");
     output = reader->GetOutput();
