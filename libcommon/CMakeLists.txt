@@ -19,6 +19,10 @@ add_library(geotet_common STATIC
   src/flac3d.cpp
   src/vtu.cpp
   src/quality.cpp
+  src/quality_requirements.cpp
+  src/quality_report.cpp
+  src/quality_svg.cpp
+  src/fidelity.cpp
   src/fidelity_surfaces.cpp
   src/conform/conform.cpp
   src/conform/cells.cpp

@@ -42,6 +42,14 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
     triangles_of[t < mesh.triangle_refs.size() ? mesh.triangle_refs[t] : 0].push_back(t);
 
+  // Around the box centre, so that UTM-sized coordinates keep their digits.
+  Point lo = model.vertices.front(), hi = lo;
+  for (const Point& p : model.vertices)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+  const Point o = 0.5 * (lo + hi);
+  std::vector<Point> centred(model.vertices.size());
+  for (std::size_t v = 0; v < model.vertices.size(); ++v) centred[v] = model.vertices[v] - o;
+
   std::vector<SurfaceFidelity> result;
   for (const auto& [id, list] : triangles_of) {
     const int surface = model_surface_of(id, mesh, by_name);
@@ -55,17 +63,15 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
       continue;
     }
     std::vector<Triangle> own;
-    for (const Part& part : model.surfaces[surface].parts)
-      for (const Triangle& t : part.triangles)
-        if (norm(area_normal(model.vertices[t[0]], model.vertices[t[1]], model.vertices[t[2]])) > 0) own.push_back(t);
-    if (own.empty()) continue;
-    const TriangleSearch search(model.vertices, own);
+    for (const Part& part : model.surfaces[surface].parts) own.insert(own.end(), part.triangles.begin(), part.triangles.end());
+    const TriangleSearch search(centred, own);  // leaves degenerate triangles out
+    if (search.empty()) continue;
     // Each triangle's worst point and its centroid's distance, in its own slot: the same sums on any thread count.
     std::vector<std::pair<double, Point>> worst(list.size());
     std::vector<double> centroid(list.size());
     const auto measure = [&](std::size_t i) {
       const Triangle& t = mesh.triangles[list[i]];
-      const Point &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+      const Point a = mesh.vertices[t[0]] - o, b = mesh.vertices[t[1]] - o, c = mesh.vertices[t[2]] - o;
       const std::array<Point, 7> points{a, b, c, (1.0 / 3) * (a + b + c), 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)};
       worst[i] = {-1, a};
       for (std::size_t k = 0; k < points.size(); ++k) {
@@ -74,8 +80,7 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
         if (d > worst[i].first) worst[i] = {d, points[k]};
       }
     };
-    measure(0);  // builds the search structures before the threads share them
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(1, list.size(), 256),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, list.size(), 256),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) measure(i);
                       });
@@ -83,9 +88,10 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
     f.id = id;
     f.name = model.surfaces[surface].name;
     f.triangles = list.size();
+    f.worst = worst[0].second + o;  // where all are on the surface: the first triangle's
     double sum = 0;
     for (std::size_t i = 0; i < list.size(); ++i) {
-      if (worst[i].first > f.max_distance) f.max_distance = worst[i].first, f.worst = worst[i].second;
+      if (worst[i].first > f.max_distance) f.max_distance = worst[i].first, f.worst = worst[i].second + o;
       sum += centroid[i];
     }
     f.mean_distance = sum / static_cast<double>(list.size());

@@ -138,10 +138,11 @@ struct FidelityOptions {
   double max_distance = 0.01;
   // For SurfaceFidelity: the points of a surface triangle, relative to the
   // diagonal; negative: measured and reported, not a failure. Not a failure
-  // by default yet: geo-mesh's own default meshes of testdata/faulted (a
-  // triangle of h4 with a vertex on h3, where the 2-thick layer meets the
-  // fault: 0.014) and testdata/hardcorner (the 1-degree wedge: 0.0048) would
-  // fail any limit that catches an unresolved wedge.
+  // by default yet: geo-mesh's own default meshes of testdata/hardcorner
+  // (the 1-degree wedge: 0.0048, every run) and testdata/faulted (2 of 12
+  // runs with two threads: a triangle of h3 or h4 with a vertex on the
+  // other, where the 2-thick layer meets the fault: 0.014) would fail any
+  // limit that catches an unresolved wedge.
   double max_surface_distance = -1;
 };
 
