@@ -62,6 +62,9 @@ add_subdirectory(testdata/generator)
 install(FILES man/geotet-complex.5 DESTINATION ${CMAKE_INSTALL_MANDIR}/man5)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/geotet/examples)
 install(PROGRAMS scripts/render_mesh.py DESTINATION ${CMAKE_INSTALL_DATADIR}/geotet/scripts)
+# The license where Debian keeps a package's: /usr/share/doc/geotet/copyright.
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/geotet RENAME copyright)
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 
 # cpack -G DEB in the build folder: a Debian package whose dependencies
 # dpkg-shlibdeps reads off the tools' shared libraries (Debian 12's runtime

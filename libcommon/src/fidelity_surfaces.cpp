@@ -51,15 +51,14 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
   for (std::size_t v = 0; v < model.vertices.size(); ++v) centred[v] = model.vertices[v] - o;
 
   std::vector<SurfaceFidelity> result;
+  std::string unnamed, unknown;  // the surfaces left out, for one note each
   for (const auto& [id, list] : triangles_of) {
     const int surface = model_surface_of(id, mesh, by_name);
     if (surface < 0) {
       const auto named = mesh.surface_names.find(id);
-      notes.push_back("surface " + std::to_string(id) +
-                      (named != mesh.surface_names.end() ? " '" + named->second + "' of the mesh is no surface of the model"
-                                                         : " of the mesh has no name") +
-                      ": its " + std::to_string(list.size()) +
-                      " triangles were measured only by their vertices, against any surface");
+      std::string& which = named == mesh.surface_names.end() ? unnamed : unknown;
+      which += (which.empty() ? "" : ", ") + std::to_string(id) +
+               (named == mesh.surface_names.end() ? std::string() : " '" + named->second + "'");
       continue;
     }
     std::vector<Triangle> own;
@@ -104,6 +103,9 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
                            "resolve? a smaller --facet-distance there)");
     result.push_back(std::move(f));
   }
+  const char* left_out = ": their triangles were measured by their vertices only, against any surface";
+  if (!unnamed.empty()) notes.push_back("surfaces of the mesh without a name (" + unnamed + ")" + left_out);
+  if (!unknown.empty()) notes.push_back("surfaces of the mesh the model does not have (" + unknown + ")" + left_out);
   return result;
 }
 

@@ -24,8 +24,10 @@ constexpr const char* kAnsysBandNames[5] = {"excellent", "good", "fair", "poor",
 
 namespace {
 
+// A column `width` wide; a value that fills it still gets a blank on its
+// inner side, so that two columns never run together ("3.165644476e+10").
 std::string pad(const std::string& s, std::size_t width, bool left = false) {
-  if (s.size() >= width) return s;
+  if (s.size() >= width) return left ? s + ' ' : ' ' + s;
   return left ? s + std::string(width - s.size(), ' ') : std::string(width - s.size(), ' ') + s;
 }
 

@@ -17,6 +17,7 @@ for tool in $TOOLS; do
   expect_in out "$tool (GeoTet)"
 done
 [ -f "$PREFIX/share/man/man5/geotet-complex.5" ] || fail "geotet-complex.5 was not installed"
+grep -q "GNU GENERAL PUBLIC LICENSE" "$PREFIX/share/doc/geotet/copyright" || fail "no license in share/doc/geotet/copyright"
 
 # The installed example, with the installed tools only (not the build's).
 run 0 env PATH="$PREFIX/bin:/usr/bin:/bin" make -C "$PREFIX/share/geotet/examples" -j2 BIN="$PREFIX/bin" OUT="$WORK/example"

@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh"
 term() { python3 "$SRC/tests/e2e/on_terminal.py" "$@"; }
 
 # One thread, so that the two meshes can be compared byte for byte.
-mesh_args=("$TESTDATA/faulted.gtc" --cell-size 2.2 --threads 1)
+mesh_args=("$TESTDATA/faulted.gtc" --cell-size 1.8 --threads 1)
 term drawn 60 geo-mesh "${mesh_args[@]}" -o on_terminal.mesh || fail "geo-mesh on a terminal exited $?"
 run 0 geo-mesh "${mesh_args[@]}" -o in_pipe.mesh
 cmp -s on_terminal.mesh in_pipe.mesh || fail "the mesh made on a terminal differs from the one made without"

@@ -255,7 +255,7 @@ import json, sys
 f = json.load(open(sys.argv[1]))["fidelity"]
 assert f["max_surface_distance_limit"] == 1e-9, f["max_surface_distance_limit"]
 assert f["surfaces"] == [], f["surfaces"]
-assert any("of the mesh has no name" in n for n in f["notes"]), f["notes"]
+assert [n for n in f["notes"] if "without a name (1, 3)" in n], f["notes"]
 PY
 run 0 geo-mesh "$TESTDATA/hardcorner.gtc" -o wedge.mesh
 run 0 geo-quality --against "$TESTDATA/hardcorner.gtc" wedge.mesh -o wedge.txt
@@ -271,6 +271,19 @@ expect_in err "surface 9 'fault_a': its triangles are up to"
 expect_in err "away from the model's surface, at ("
 expect_in err "more than --max-surface-distance 0.002"
 expect_not_in err "'top'"
+
+# Numbers that fill their column stay apart: the cube at the scale of a
+# RING model (volumes near 1e10) has every row of its tables in words.
+awk 'f == 1 && n < 12 {$1 *= 3001.7; $2 *= 3001.7; $3 *= 3001.7; n++} /^VERTICES 12$/ {f = 1} {print}' cube.gtc > big.gtc
+awk 'f == 1 && n < 12 {$1 *= 3001.7; $2 *= 3001.7; $3 *= 3001.7; n++} /^12$/ && !f {f = 1} {print}' cube.mesh > big.mesh
+run 0 geo-quality --against big.gtc big.mesh -o big.txt
+expect_in big.txt "1.352296301e+10 1.352296301e+10"
+python3 - big.txt <<'PY'
+import re, sys
+for line in open(sys.argv[1]):
+    glued = re.search(r"\d[eE][+-]\d+\d\.\d", line) or re.search(r"\de[+-]\d\d\d", line)
+    assert not glued, "columns run together: " + line
+PY
 
 # ...and a model without labels is a usage error.
 sed 's/FRONT 0 BACK 1/FRONT -1 BACK -1/' cube.gtc > unlabelled.gtc
