@@ -42,10 +42,3 @@ printf 'lower 1 2\n' > bad.seeds
 run 2 geo-label "$TESTDATA/layercake.gtc" --seeds bad.seeds
 expect_in err "bad.seeds:1: expected 'name x y z'"
 
-# RING models: pairs from seeds (one per region) equal the Model3d REGION pairs.
-if [ -e "$SHARED/ringmesh_modelA1/modelA1.ml" ]; then
-  for model in $RING_MODELS; do
-    run 0 geo-label "$SHARED/$model.ml" -o regions.gtc
-    expect_in err "checked and completed"
-  done
-fi

@@ -34,6 +34,22 @@ expect_not_in() {
   if grep -qF -- "$2" "$1"; then echo "--- $1:"; head -c 3000 "$1"; fail "'$2' unexpectedly found in $1"; fi
 }
 require_shared() { [ -e "$SHARED/$1" ] || skip "$SHARED/$1 is absent"; }
+# json_get EXPR: evaluates EXPR on the JSON report in $WORK/out (d is the parsed object).
+json_get() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$WORK/out" "$1"; }
+expect_eq() { [ "$1" = "$2" ] || fail "expected '$2', got '$1' ($3)"; }
+# stops_at_validation NAME SEEDS MODEL...: examples/Makefile on MODEL fails at
+# geo-validate with its report, runs nothing after it and leaves OUT empty.
+stops_at_validation() {
+  local name=$1 seeds=$2
+  shift 2
+  run 2 make -C "$SRC/examples" BIN="$BIN" MODEL="$*" SEEDS="$seeds" OUT="$WORK/$name"
+  expect_in out "result: INVALID"
+  expect_in out "check                  severity  result"
+  expect_in err "the model is not a valid surface complex"
+  expect_not_in out "geo-orient"
+  expect_not_in out "geo-mesh"
+  [ -z "$(ls -A "$WORK/$name")" ] || fail "$name: an invalid model left $(ls -A "$WORK/$name")"
+}
 # The RING models A1 and A2 (GOCAD Model3d with REGIONs) under $SHARED, as
 # paths without .ml; require_ring skips the test when either is absent.
 RING_MODELS="ringmesh_modelA1/modelA1 ringmesh_modelA2/modelA2"

@@ -31,6 +31,37 @@ run 0 geo-label "$TESTDATA/faulted.gtc" --seeds "$TESTDATA/faulted.seeds" -o dir
 # Flipping swapped the pairs with the triangles: the no-seed check of the flipped file agrees with the geometry.
 run 0 geo-label piped.gtc -o checked.gtc
 expect_in err "checked and completed"
+# The three labellings name the same stratum on each geometric side of every
+# triangle: where orienting flipped a triangle, its part's FRONT and BACK swapped.
+python3 - direct.gtc relabelled.gtc checked.gtc <<'PY'
+import sys
+def sides(path):
+    """{(sorted vertex coordinates): (subdomain on the side its normal points to, the other)}."""
+    lines = open(path).read().split("\n")
+    i = next(k for k, l in enumerate(lines) if l.startswith("VERTICES"))
+    n = int(lines[i].split()[1])
+    V = [tuple(map(float, l.split())) for l in lines[i + 1:i + 1 + n]]
+    out, pair, k = {}, None, i + 1 + n
+    while k < len(lines):
+        w = lines[k].split()
+        k += 1
+        if w and w[0] == "PART":
+            front, back = int(w[w.index("FRONT") + 1]), int(w[w.index("BACK") + 1])
+            for _ in range(int(w[1])):
+                t = [V[int(x)] for x in lines[k].split()]
+                k += 1
+                key = tuple(sorted(t))
+                # Orientation against the sorted order: an even permutation keeps it.
+                order = [key.index(p) for p in t]
+                even = sum(order[a] > order[b] for a in range(3) for b in range(a + 1, 3)) % 2 == 0
+                out[key] = (front, back) if even else (back, front)
+    return out
+direct, relabelled, checked = (sides(p) for p in sys.argv[1:])
+assert len(direct) > 1000 and direct.keys() == relabelled.keys() == checked.keys(), "the triangles differ"
+for name, other in (("relabelled", relabelled), ("checked", checked)):
+    wrong = [t for t in direct if direct[t] != other[t]]
+    assert not wrong, f"{name}: {len(wrong)} triangles with other strata on their sides, such as {wrong[0]}"
+PY
 
 # A reference point on a surface is rejected (exit 1), with the surface named; nothing is written.
 run 1 geo-orient --point=50,40,22.5 "$TESTDATA/lens.gtc" -o never.gtc

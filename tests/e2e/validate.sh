@@ -1,14 +1,12 @@
 # geo-validate end to end: the valid testdata models pass, each broken one is
 # rejected naming the right check and surfaces, the JSON report and the problem
-# files carry the same findings, bad input exits 2; the shared real models when present.
+# files carry the same findings, bad input exits 2 (the shared real models:
+# validate_ring.sh, validate_claudius.sh).
 source "$(dirname "$0")/lib.sh"
 
 [ -x "$BIN/geo-validate" ] || fail "$BIN/geo-validate is not built"
 [ -e "$TESTDATA/layercake.gtc" ] || skip "testdata/*.gtc are not generated yet"
 
-# json_get EXPR: evaluates EXPR on the JSON report in $WORK/out (d is the parsed object).
-json_get() { python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))' "$WORK/out" "$1"; }
-expect_eq() { [ "$1" = "$2" ] || fail "expected '$2', got '$1' ($3)"; }
 
 # --- valid models ---------------------------------------------------------------
 for model in layercake faulted lens hardcorner faulted_utm; do
@@ -118,23 +116,4 @@ expect_in err "missing.gtc: cannot open"
 run 2 geo-validate --format xml "$TESTDATA/layercake.gtc"
 run 2 geo-validate --gap-tolerance -1 "$TESTDATA/layercake.gtc"
 
-# --- the shared real models ------------------------------------------------------------
-if [ -e "$SHARED/ringmesh_modelA1/modelA1.ml" ]; then
-  for model in ringmesh_modelA1/modelA1.ml ringmesh_modelA2/modelA2.ml; do
-    run 0 geo-validate --format json "$SHARED/$model"
-    expect_eq "$(json_get 'd["errors"]')" 0 "$model errors"
-    expect_eq "$(json_get 'd["summary"]["surface-intersection"] + d["summary"]["self-intersection"]')" 0 "$model pairs"
-  done
-fi
-if [ -e "$SHARED/claudius/Fault.ts" ]; then
-  C=$SHARED/claudius
-  run 1 geo-validate --format json "$C"/Claudius_surfaces_{0,1,2,3,4}.vtp "$C/Fault.ts"
-  expect_eq "$(json_get 'd["summary"]["surface-intersection"]')" 1535 "Claudius intersecting pairs"
-  expect_eq "$(json_get 'd["summary"]["self-intersection"]')" 0 "Claudius self-intersections"
-  expect_eq "$(json_get 'sorted((i["surfaces"][0], i["surfaces"][1], i["pairs"]) for i in d["intersections"])')" \
-    "[('Claudius_surfaces_0', 'Claudius_surfaces_3', 303), ('Claudius_surfaces_1', 'Claudius_surfaces_3', 307), ('Claudius_surfaces_2', 'Claudius_surfaces_3', 316), ('Claudius_surfaces_3', 'Claudius_surfaces_4', 529), ('Claudius_surfaces_4', 'SmallFault', 80)]" \
-    "Claudius pairs of surfaces"
-  run 1 geo-validate "$C"/Claudius_surfaces_{0,1,2,3,4}.vtp
-  expect_in out "surface-intersection   error     1455 problems"
-fi
 echo "validate: all checks passed"

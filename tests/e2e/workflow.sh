@@ -3,9 +3,9 @@
 # every output; a second make does nothing; touching the seeds reruns
 # labelling and what follows and nothing before (make -n, then timestamps); a
 # failing step leaves no target and no temporary file; an invalid model stops
-# at geo-validate with its report, before the mesher (testdata/broken_* and,
-# when ../shared/data has it, Claudius; broken_hole, a leak in a valid
-# complex, stops at geo-label).
+# at geo-validate with its report, before the mesher (testdata/broken_*;
+# Claudius in workflow_claudius.sh; broken_hole, a leak in a valid complex,
+# stops at geo-label).
 source "$(dirname "$0")/lib.sh"
 command -v make >/dev/null || skip "make is not installed"
 EXAMPLES=$SRC/examples
@@ -100,19 +100,8 @@ expect_not_in out "geo-label"
 expect_in out "geo-mesh"
 
 # 4. Invalid models stop at geo-validate, with its report, never in the mesher.
-broken() {  # broken NAME SEEDS MODEL...: make fails at validation
-  local name=$1 seeds=$2
-  shift 2
-  run 2 make -C "$EXAMPLES" BIN="$BIN" MODEL="$*" SEEDS="$seeds" OUT="$WORK/$name"
-  expect_in out "result: INVALID"
-  expect_in out "check                  severity  result"
-  expect_in err "the model is not a valid surface complex"
-  expect_not_in out "geo-orient"
-  expect_not_in out "geo-mesh"
-  [ -z "$(ls -A "$name")" ] || fail "$name: an invalid model left $(ls -A "$name")"
-}
 for name in broken_crossing broken_gap broken_selfintersect broken_tjunction; do
-  broken "$name" "$TESTDATA/$name.seeds" "$TESTDATA/$name.gtc"
+  stops_at_validation "$name" "$TESTDATA/$name.seeds" "$TESTDATA/$name.gtc"
   echo "$name: stopped at geo-validate"
 done
 # broken_hole is a valid complex (a hole in a horizon is a free border, as a
@@ -126,12 +115,4 @@ expect_not_in out "geo-mesh"
 [ ! -e hole/labelled.gtc ] || fail "broken_hole: a failed geo-label left labelled.gtc"
 no_temporaries hole
 echo "broken_hole: stopped at geo-label (a leak)"
-if [ -e "$SHARED/claudius/Fault.ts" ]; then
-  : > none.seeds
-  broken claudius "$WORK/none.seeds" "$SHARED"/claudius/Claudius_surfaces_{0,1,2,4}.vtp "$SHARED/claudius/Fault.ts"
-  expect_in out "surface-intersection   error"
-  echo "Claudius: stopped at geo-validate"
-else
-  echo "note: $SHARED/claudius is absent: Claudius skipped"
-fi
 echo "workflow: ok"

@@ -613,7 +613,7 @@ TEST(MesherRealData, RingModelA1) {
     complex = read_models({path});
     check_meshable(complex);
   } catch (const Error& e) {
-    GTEST_SKIP() << "modelA1.ml cannot be meshed yet: " << e.formatted();
+    FAIL() << "modelA1.ml is present but cannot be meshed: " << e.formatted();
   }
   Point lo = complex.vertices.front(), hi = lo;
   for (const Point& p : complex.vertices)
