@@ -47,11 +47,17 @@ TEST(LiveProgress, TickerDrawsWhileThePhaseRunsAndStopsWithIt) {
     events.push_back(e);
   };
   LiveCounts counts;
+  const auto drawn_so_far = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    return events.size();
+  };
   {
     const PhaseTicker ticker(true, callback, "refinement", counts, 0, 0, 0.01);
-    for (int i = 1; i <= 30; ++i) {
-      counts.vertices = static_cast<std::size_t>(i) * 100;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // Until three ticks came (on a loaded machine that may take a while), at most 10 s.
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    for (std::size_t i = 1; drawn_so_far() < 3 && std::chrono::steady_clock::now() < give_up; ++i) {
+      counts.vertices = i * 100;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
   std::lock_guard<std::mutex> lock(mutex);
@@ -62,8 +68,9 @@ TEST(LiveProgress, TickerDrawsWhileThePhaseRunsAndStopsWithIt) {
     EXPECT_EQ(e.fraction, -1.0);  // a tick neither starts nor ends the phase
   }
   EXPECT_NE(events.back().detail.find("vertices"), std::string::npos);
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  EXPECT_EQ(events.size(), drawn);  // none after the ticker went out of scope
+  // None after the ticker went out of scope (it joined its thread): three intervals later, still the same.
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  EXPECT_EQ(events.size(), drawn);
 }
 
 TEST(LiveProgress, NoThreadWhenProgressIsNotShown) {
