@@ -43,7 +43,7 @@ _geotet() {
             geo-mesh) _geotet_files mesh ;;
             mesh2vtu) _geotet_files vtu ;;
             mesh2flac3d) _geotet_files f3grid ;;
-            geo-quality) _geotet_files 'txt|json' ;;
+            geo-quality | geo-validate) _geotet_files 'txt|json' ;;
             *) _geotet_files gtc ;;
           esac ;;
         --input-format) mapfile -t COMPREPLY < <(compgen -W "auto ${models//|/ }" -- "$cur") ;;

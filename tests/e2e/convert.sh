@@ -45,6 +45,9 @@ EOF
 # Same input, same bytes; standard output gives the same grid.
 run 0 mesh2flac3d "$DATA/box.mesh" -o -
 cmp -s out box.f3grid || fail "stdout output differs from the file output"
+# Without -o, standard output, as every tool: a pipe's end.
+run 0 bash -c "cat '$DATA/box.mesh' | mesh2flac3d"
+cmp -s out box.f3grid || fail "mesh2flac3d without -o did not write the grid to standard output"
 run 0 mesh2flac3d --slot Strata --break-angle 180 "$DATA/box.mesh" -o one_side.f3grid
 expect_in one_side.f3grid 'ZGROUP "sandstone" SLOT "Strata"'
 [ "$(grep -c 'SLOT "Skin"' one_side.f3grid)" = 1 ] || fail "--break-angle 180 should make one skin side"
@@ -60,9 +63,9 @@ expect_in err "mesh2flac3d: error: --slot: FLAC3D 5 slots are numbers"
 # Errors: where and what, the shared format, no partial output.
 run 2 mesh2flac3d nonexistent.mesh -o x.f3grid
 expect_in err "mesh2flac3d: error: nonexistent.mesh: cannot open the file"
-run 2 mesh2flac3d "$DATA/box.mesh"
+run 2 mesh2flac3d "$DATA/box.mesh" --slot
 expect_in err "mesh2flac3d: error:"
-expect_in err "--output is required"
+expect_in err "--slot"
 head -c 2000 "$DATA/box.mesh" > truncated.mesh
 run 2 mesh2flac3d truncated.mesh -o t.f3grid
 expect_in err "mesh2flac3d: error: truncated.mesh:"

@@ -32,7 +32,7 @@ TIMEOUT = 120
 # value into them ({} is the value).
 MESH = os.path.join(WORK, "cake.mesh")
 TOOLS = {
-    "geo-validate": ([f"{TESTDATA}/layercake.gtc"], None, {}),
+    "geo-validate": ([f"{TESTDATA}/layercake.gtc"], "report.txt", {}),
     "geo-conform": ([f"{TESTDATA}/raw_faults.gtc", "--box", "auto"], "out.gtc", {}),
     "geo-orient": ([f"{TESTDATA}/layercake.gtc"], "out.gtc", {"--point": "{},0,0"}),
     "geo-label": ([f"{TESTDATA}/layercake.gtc", "--seeds", f"{TESTDATA}/layercake.seeds"], "out.gtc",

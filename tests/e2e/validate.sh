@@ -46,6 +46,14 @@ expect_in out "'h1': closed chain of 6 edges"
 # Each error is at a location: surface, triangle and coordinate.
 run 1 geo-validate "$TESTDATA/broken_crossing.gtc"
 grep -qE "^  1\. 'h1' triangle [0-9]+ x 'crossing' triangle [0-9]+: [a-z]+ at \(" "$WORK/out" || fail "no location in $(cat "$WORK/out")"
+# -o FILE: the same report in the file, nothing on standard output, the same exit status.
+cp "$WORK/out" crossing_stdout.txt
+run 1 geo-validate "$TESTDATA/broken_crossing.gtc" -o crossing.txt
+[ ! -s "$WORK/out" ] || fail "geo-validate -o FILE printed on standard output"
+cmp -s crossing.txt crossing_stdout.txt || fail "geo-validate -o wrote another report than standard output"
+run 0 geo-validate --format json "$TESTDATA/layercake.gtc" --output layercake.json
+python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["errors"] == 0' layercake.json
+
 
 # --- JSON ---------------------------------------------------------------------------
 run 1 geo-validate --format json "$TESTDATA/broken_selfintersect.gtc"

@@ -18,9 +18,11 @@ int main(int argc, char** argv) {
   bool strict = false;
   std::size_t max_listed = 10;
   std::string problems_file;
+  std::string output = "-";
   geotet::ValidateOptions options;
   auto& app = tool.app();
-  app.add_option("--format", format, "Report format: text or json (on standard output)")
+  app.add_option("-o,--output", output, "Write the report to FILE ('-' or none: standard output)")->type_name("FILE");
+  app.add_option("--format", format, "Report format: text or json")
       ->check(CLI::IsMember({"text", "json"}))
       ->default_val("text");
   app.add_flag("--strict", strict, "Warnings make the model invalid too (exit 1)");
@@ -70,7 +72,7 @@ int main(int argc, char** argv) {
     const geotet::SurfaceComplex complex = input.read(tool);
     const geotet::ValidationReport report = geotet::validate_complex(complex, options, tool.progress());
     if (!problems_file.empty()) geotet::write_problems_file(problems_file, complex, report);
-    geotet::AtomicOutput out("-");
+    geotet::AtomicOutput out(output);
     if (format == "json")
       geotet::write_validation_json(out.stream(), complex, report, strict,
                                     listed->count() ? max_listed : std::numeric_limits<std::size_t>::max());

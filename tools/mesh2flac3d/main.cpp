@@ -7,12 +7,12 @@
 int main(int argc, char** argv) {
   geotet::Tool tool("mesh2flac3d", "Convert a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu) to a FLAC3D grid (.f3grid).");
   std::string input = "-";
-  std::string output;
+  std::string output = "-";
   std::string format = "auto";
   geotet::MeshReadOptions read_options;
   geotet::Flac3dOptions options;
   tool.app().add_option("MESH", input, "Input mesh ('-' or none: standard input)");
-  tool.app().add_option("-o,--output", output, "Output grid (.f3grid; '-': standard output)")->required();
+  tool.app().add_option("-o,--output", output, "Output grid (.f3grid; '-' or none: standard output)");
   tool.app().add_option("--input-format", format, "Format of the input: auto, mesh, msh, vtu")->default_val("auto");
   tool.app().add_option("--slot", options.slot, "Slot of the zone groups and of the surfaces' face groups")->default_val("Default");
   tool.app()
