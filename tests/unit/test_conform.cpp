@@ -18,6 +18,7 @@
 #include "geotet/label.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/validate.hpp"
+#include "conform/conform_steps.hpp"
 
 namespace {
 
@@ -242,4 +243,16 @@ TEST(Conform, ReportIsTextAndJson) {
   EXPECT_NE(text.str().find("trim:"), std::string::npos);
   EXPECT_NE(json.str().find("\"name\": \"fault\""), std::string::npos);
   EXPECT_NE(json.str().find("\"crossings\""), std::string::npos);
+}
+
+// Cells of random models far from the origin (soak seed 2 under UBSan:
+// 424023562992 * 73856093 overflowed a signed multiplication in the snap
+// grid's hash): it wraps in unsigned arithmetic, the same bits for any
+// cell, negative coordinates too.
+TEST(ConformGrid, CellHashWrapsWithoutOverflow) {
+  using geotet::conform::CellHash;
+  const std::array<std::int64_t, 3> far{424023562992, -565685424949, 140634845029};
+  const std::uint64_t x = 424023562992u, y = static_cast<std::uint64_t>(-565685424949ll), z = 140634845029u;
+  EXPECT_EQ(CellHash{}(far), static_cast<std::size_t>(x * 73856093u ^ y * 19349663u ^ z * 83492791u));
+  EXPECT_NE(CellHash{}(far), CellHash{}({424023562992, -565685424949, 140634845030}));
 }

@@ -58,11 +58,6 @@ std::vector<std::uint32_t> snap_targets(const std::vector<Point>& vertices, doub
     for (std::uint32_t v = 0; v < vertices.size(); ++v) target[v] = first.emplace(vertices[v], v).first->second;
     return target;
   }
-  struct CellHash {
-    std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
-      return static_cast<std::size_t>(c[0] * 73856093 ^ c[1] * 19349663 ^ c[2] * 83492791);
-    }
-  };
   std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::uint32_t>, CellHash> grid;
   const double squared = snap * snap;
   std::vector<std::uint32_t> order(vertices.size());

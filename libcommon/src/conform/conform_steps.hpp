@@ -3,6 +3,8 @@
 // conform.cpp runs them in order and fills the report.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,6 +13,18 @@
 #include "geotet/model.hpp"
 
 namespace geotet::conform {
+
+// The spatial hash of three integers (a grid cell), with the usual primes, in
+// unsigned arithmetic: it wraps where signed arithmetic would overflow, which
+// is undefined (UBSan found it on cells of random models in the soak).
+inline std::size_t hash_cell(std::uint64_t x, std::uint64_t y, std::uint64_t z) {
+  return static_cast<std::size_t>(x * 73856093u ^ y * 19349663u ^ z * 83492791u);
+}
+struct CellHash {
+  std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
+    return hash_cell(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]), static_cast<std::uint64_t>(c[2]));
+  }
+};
 
 struct Sheet {
   std::string name;

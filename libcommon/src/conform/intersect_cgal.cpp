@@ -121,7 +121,7 @@ void intersect(Work& work, std::vector<SurfaceChanges>& changes) {
   struct PointHash {
     std::size_t operator()(const Point& p) const {
       const std::hash<double> h;
-      return h(p[0] + 0.0) * 73856093u ^ h(p[1] + 0.0) * 19349663u ^ h(p[2] + 0.0) * 83492791u;
+      return hash_cell(h(p[0] + 0.0), h(p[1] + 0.0), h(p[2] + 0.0));
     }
   };
   std::unordered_map<Point, std::uint32_t, PointHash> by_point;

@@ -66,11 +66,6 @@ class SegmentGrid {
 
  private:
   using Key = std::array<std::int64_t, 3>;
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return static_cast<std::size_t>(k[0] * 73856093 ^ k[1] * 19349663 ^ k[2] * 83492791);
-    }
-  };
   Key key(const Point& a, const Point& b, bool upper) const {
     Key k{};
     for (int i = 0; i < 3; ++i)
@@ -87,7 +82,7 @@ class SegmentGrid {
   const std::vector<Point>& vertices_;
   double radius_, cell_;
   std::vector<std::array<std::uint32_t, 2>> segments_;
-  std::unordered_map<Key, std::vector<std::size_t>, KeyHash> cells_;
+  std::unordered_map<Key, std::vector<std::size_t>, CellHash> cells_;
 };
 
 // Free-border vertices left just short of a wall (where two strips meet at
