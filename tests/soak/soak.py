@@ -28,7 +28,8 @@ Outcomes of a run:
             "did not stop within"): documented, but a phase that cannot be
             stopped in time (CGAL 5.5's refine_balls checks no stop flag)
   FAILURE   a crash or signal, exit 2 (internal error on our own valid
-            input), exit 1 without a message, no exit within S + 60 s, a
+            input), exit 1 without a message, no exit within S plus
+            geo-mesh's grace plus 30 s (geo_mesh_deadline), a
             sanitizer report, or a mesh that fails geo-quality otherwise
 Prints one line per run and a table of counts; exit 1 if any FAILURE.
 """
@@ -49,6 +50,13 @@ class Outcome(Exception):
     def __init__(self, kind, detail):
         super().__init__(detail)
         self.kind, self.detail = kind, detail
+
+
+def geo_mesh_deadline(limit):
+    """When a geo-mesh run with --time-limit LIMIT must have ended: the limit, then the
+    grace geo-mesh gives a phase before it ends itself (tools/geo-mesh/main.cpp:
+    max(30 s, a quarter of the limit)), then 30 s for its exit."""
+    return limit + max(30.0, limit / 4) + 30
 
 
 def call(args, timeout, stdin=None):
@@ -131,7 +139,7 @@ def soak_seed(bin_dir, seed, options, work, limit, parallel_runs):
         mesh = os.path.join(folder, f"t{threads}.mesh")
         try:
             err = call([f"{bin_dir}/geo-mesh", "--threads", str(threads), "--time-limit", str(limit), *options,
-                        labelled, "-o", mesh], limit + 60)
+                        labelled, "-o", mesh], geo_mesh_deadline(limit))
             kind, detail = check_mesh(bin_dir, mesh, labelled, err, limit)
             yield f"{label} {' '.join(options) or 'defaults'}", kind, detail
         except Outcome as o:
