@@ -4,6 +4,9 @@
 # writing; lines fit the terminal; and none of it reaches a file or a pipe,
 # or changes an output byte.
 source "$(dirname "$0")/lib.sh"
+# A chroot or container without /dev/pts has no pseudo-terminal to draw on.
+python3 -c 'import os, pty; [os.close(fd) for fd in pty.openpty()]' 2>/dev/null ||
+  skip "no pseudo-terminal can be opened here (is /dev/pts mounted?): progress on a terminal is not testable"
 term() { python3 "$SRC/tests/e2e/on_terminal.py" "$@"; }
 
 # One thread, so that the two meshes can be compared byte for byte.
