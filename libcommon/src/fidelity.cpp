@@ -181,7 +181,7 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
     }
   }
 
-  if (!mesh.triangles.empty()) report.surfaces = surface_fidelity(mesh, model, diagonal, options, report.notes);
+  if (!mesh.triangles.empty()) report.surfaces = surface_fidelity(mesh, model, o, diagonal, options, report.notes);
 
   for (StratumFidelity& s : report.strata) {
     const Subdomain* sub = model.find_subdomain(s.id);

@@ -34,19 +34,15 @@ int model_surface_of(int id, const TetMesh& mesh, const std::map<std::string, st
 
 }  // namespace
 
-std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, double diagonal,
-                                              const FidelityOptions& options, std::vector<std::string>& notes) {
+std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, const Point& o,
+                                              double diagonal, const FidelityOptions& options,
+                                              std::vector<std::string>& notes) {
   std::map<std::string, std::uint32_t> by_name;
   for (std::uint32_t s = 0; s < model.surfaces.size(); ++s) by_name.emplace(model.surfaces[s].name, s);
   std::map<int, std::vector<std::uint32_t>> triangles_of;  // by mesh surface id, in file order
   for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t)
     triangles_of[t < mesh.triangle_refs.size() ? mesh.triangle_refs[t] : 0].push_back(t);
 
-  // Around the box centre, so that UTM-sized coordinates keep their digits.
-  Point lo = model.vertices.front(), hi = lo;
-  for (const Point& p : model.vertices)
-    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
-  const Point o = 0.5 * (lo + hi);
   std::vector<Point> centred(model.vertices.size());
   for (std::size_t v = 0; v < model.vertices.size(); ++v) centred[v] = model.vertices[v] - o;
 

@@ -168,8 +168,10 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
 // A mesh surface is the model's of the same name (geo-mesh writes the
 // names); one without a name or with a name the model lacks is left out,
 // with a note.
-std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, double diagonal,
-                                              const FidelityOptions& options, std::vector<std::string>& notes);
+// `centre`: the model's box centre, around which distances are measured (UTM coordinates keep their digits).
+std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, const Point& centre,
+                                              double diagonal, const FidelityOptions& options,
+                                              std::vector<std::string>& notes);
 
 // --require: [SUBDOMAIN:]NAME[.STAT] OP NUMBER.
 enum class CompareOp { lt, le, gt, ge, eq, ne };
