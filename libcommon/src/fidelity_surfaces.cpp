@@ -48,7 +48,8 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
 
   std::vector<SurfaceFidelity> result;
   std::string unnamed, unknown;  // the surfaces left out, for one note each
-  for (const auto& [id, list] : triangles_of) {
+  for (const auto& [id, triangle_list] : triangles_of) {
+    const std::vector<std::uint32_t>& list = triangle_list;  // clang 14 cannot capture a structured binding
     const int surface = model_surface_of(id, mesh, by_name);
     if (surface < 0) {
       const auto named = mesh.surface_names.find(id);
