@@ -29,6 +29,9 @@
 #include "geotet/mesher.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/quality.hpp"
+#include "mesher/hard_places.hpp"
+#include "mesher/sizing.hpp"
+#include "mesher/surface_index.hpp"
 
 using namespace geotet;
 
@@ -1078,14 +1081,13 @@ TEST(MesherHardPlaces, CloseCurvesAreReportedWithTheSizeTheyForce) {
   EXPECT_TRUE(hard_places(strip, plan).messages.empty());
 }
 
-// Our placement of the protecting balls (mesh_cgal.cpp) against CGAL's own
-// rules, with CGAL's refine_balls as the judge: run on our finished layout
-// anyway (verify_ball_placement), it must change no ball, on every testdata
-// model at its default sizes (the faulted model's close curves, the lens's
-// closed curves, the hard corner's 1-degree branch line) and at the bench
-// size. The mesh from our balls passes every check, as does the one from
-// CGAL's one-by-one placement (cgal_ball_placement, also the fallback).
-TEST(MesherProtection, OurBallsHoldCgalsRulesAndMeshLikeCgals) {
+// Meshes from our placement of the protecting balls (ball_placement.hpp;
+// test_ball_placement_cgal.cpp holds it against CGAL's own check) and from
+// CGAL's one-by-one placement (cgal_ball_placement, also the fallback) pass
+// every check, on every testdata model at its default sizes (the faulted
+// model's close curves, the lens's closed curves, the hard corner's 1-degree
+// branch line) and at the bench size.
+TEST(MesherProtection, OurBallsMeshLikeCgals) {
   struct Case {
     std::string model;
     std::optional<double> cell_size;
@@ -1099,19 +1101,16 @@ TEST(MesherProtection, OurBallsHoldCgalsRulesAndMeshLikeCgals) {
     o.cell_size = c.cell_size;
     o.threads = 1;
     o.improve = false;  // the protection is what is tested; the sliver removal has its own tests
-    o.verify_ball_placement = true;
     std::vector<std::string> notes;
     const MeshResult ours = mesh_complex(complex, o, {}, {}, [&](const std::string& m) { notes.push_back(m); });
     std::string placement;
     for (const std::string& n : notes)
       if (n.rfind("protection: ", 0) == 0) placement = n;
     std::cout << "[ mesh     ] " << label << ": " << placement << "\n";
-    EXPECT_NE(placement.find("CGAL's rules hold: its check, run to verify, changed 0 balls"), std::string::npos)
-        << label << ": " << placement;
+    EXPECT_NE(placement.find("; CGAL's rules hold"), std::string::npos) << label << ": " << placement;
     const HardPlaces places = hard_places(complex, ours.sizing);  // the 1-degree wedge's triangles
     check_mesh(complex, ours.mesh, label, largest_facet_distance(ours), &places);
     if (c.model == "hardcorner" || c.cell_size) continue;  // CGAL's own on the quick models only
-    o.verify_ball_placement = false;
     o.cgal_ball_placement = true;
     notes.clear();
     const MeshResult theirs = mesh_complex(complex, o, {}, {}, [&](const std::string& m) { notes.push_back(m); });
@@ -1119,29 +1118,4 @@ TEST(MesherProtection, OurBallsHoldCgalsRulesAndMeshLikeCgals) {
         << label;
     check_mesh(complex, theirs.mesh, label + ", CGAL's placement", largest_facet_distance(theirs));
   }
-}
-
-// The same judge on the real models (../shared/data; skipped where absent):
-// RING A1 and A2 at their default sizes, A2 with its curves 35 apart and
-// over a thousand balls at the floor.
-TEST(MesherProtection, OurBallsHoldCgalsRulesOnRingModels) {
-  bool any = false;
-  for (const char* model : {"ringmesh_modelA1/modelA1.ml", "ringmesh_modelA2/modelA2.ml"}) {
-    const std::string path = std::string(GEOTET_SHARED_DATA) + "/" + model;
-    if (!exists(path)) continue;
-    any = true;
-    const SurfaceComplex complex = read_models({path});
-    MeshOptions o;
-    o.threads = 1;
-    o.improve = false;
-    o.verify_ball_placement = true;
-    std::string placement;
-    mesh_complex(complex, o, {}, {}, [&](const std::string& m) {
-      if (m.rfind("protection: ", 0) == 0) placement = m;
-    });
-    std::cout << "[ mesh     ] " << model << ": " << placement << "\n";
-    EXPECT_NE(placement.find("CGAL's rules hold: its check, run to verify, changed 0 balls"), std::string::npos)
-        << model << ": " << placement;
-  }
-  if (!any) GTEST_SKIP() << "the RING models are absent";
 }

@@ -19,9 +19,9 @@
 #include <tbb/parallel_reduce.h>
 
 #include "geotet/geometry.hpp"
-#include "geotet/mesher.hpp"
 #include "geotet/topology.hpp"
 #include "flat_map.hpp"
+#include "surface_index.hpp"
 
 namespace geotet {
 

@@ -10,7 +10,11 @@
 #include <thread>
 #include <vector>
 
-#include "geotet/mesher.hpp"
+#include "geotet/mesh_options.hpp"
+#include "geotet/mesh_result.hpp"
+#include "geotet/progress.hpp"
+#include "sizing.hpp"
+#include "surface_index.hpp"
 
 namespace geotet::detail {
 
@@ -55,9 +59,6 @@ struct MeshStopped {
 inline int thread_count(const MeshOptions& options) {
   return options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
-
-// Four significant digits: sizes and thicknesses in messages (sizing.cpp).
-std::string format_number(double v);
 
 // Fills result.mesh, result.phases and the counts.
 void run_cgal_mesher(const CgalRun& run, MeshResult& result);

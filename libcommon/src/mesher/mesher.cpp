@@ -23,12 +23,16 @@
 #include "geotet/geometry.hpp"
 #include "geotet/mesher.hpp"
 #include "geotet/quality.hpp"
-#include "geotet/validate.hpp"
+#include "hard_places.hpp"
 #include "live_progress.hpp"
 #include "mesh_cgal.hpp"
+#include "message_numbers.hpp"
+#include "sizing.hpp"
+#include "surface_index.hpp"
 
 namespace geotet {
 
+using detail::format_fixed;
 using detail::format_number;
 
 namespace {
@@ -126,14 +130,6 @@ class Watchdog {
   std::thread thread_;
 };
 
-std::string fixed(double v, int digits) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
-}
-
 }  // namespace
 
 double memory_budget(double max_memory) {
@@ -142,167 +138,9 @@ double memory_budget(double max_memory) {
   return pages > 0 && page > 0 ? 0.75 * static_cast<double>(pages) * static_cast<double>(page) : 0;
 }
 
-bool HardPlaces::bounds_angles_at(const Point& p) const {
-  for (const Zone& z : angle_bound)
-    if (distance(p, z.centre) <= z.radius) return true;
-  return false;
-}
-
-HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
-  const std::vector<PatchSource> patches = patch_sources(complex);
-  // The smallest curve size the plan asks for near a place (the edge size, or
-  // the facet sizes of the surfaces there); the largest anywhere.
-  auto size_near = [&](const Problem& p) {
-    if (plan.edge_size) return *plan.edge_size;
-    double size = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < patches.size(); ++i)
-      if (std::find(p.surfaces.begin(), p.surfaces.end(), patches[i].surface) != p.surfaces.end())
-        size = std::min(size, plan.patch_facet_size[i]);
-    return size;
-  };
-  double largest_size = plan.edge_size.value_or(0);
-  if (!plan.edge_size)
-    for (double size : plan.patch_facet_size) largest_size = std::max(largest_size, size);
-
-  ValidateOptions options;
-  options.topology_only = true;
-  options.curve_distance = largest_size;
-  const ValidationReport report = validate_complex(complex, options);
-  auto surfaces = [&](const Problem& p) {
-    std::string names;
-    for (std::uint32_t s : p.surfaces) names += (names.empty() ? "'" : ", '") + complex.surfaces[s].name + "'";
-    return names.empty() ? std::string("the model") : names;
-  };
-  HardPlaces places;
-  std::size_t corners = 0, close = 0, resolved_close = 0;
-  const Problem* sharpest = nullptr;
-  const Problem* closest = nullptr;
-  // A kind of place: one warning with its count and its worst places (the
-  // smallest angle, gap or length); each place is also a note (-v).
-  struct Kind {
-    std::string what;         // "feature corners where ...", plural
-    std::string what_one;     // the same for one place
-    std::string consequence;  // what it does to the mesh, from the worst place
-    std::vector<std::pair<const Problem*, std::string>> places;  // with the value as shown
-    std::size_t unseen = 0;   // past what the validator kept
-  };
-  std::vector<Kind> kinds;
-  auto kind_of = [&kinds](const std::string& what, const std::string& what_one) -> Kind& {
-    for (Kind& k : kinds)
-      if (k.what == what) return k;
-    return kinds.emplace_back(Kind{what, what_one, {}, {}, 0});
-  };
-  for (const Check check : {Check::feature_corner, Check::close_curves, Check::near_tangent, Check::short_feature_edge}) {
-    Kind* last = nullptr;
-    for (const Problem& p : report[check].problems) {
-      const double size = size_near(p);
-      std::string m = "hard place at " + format_point(p.where) + " (" + surfaces(p) + "): ";
-      Kind* kind = nullptr;
-      std::string value;
-      if (check == Check::feature_corner) {
-        // Two curves at angle a are closer than the size h within h / (2 sin(a/2)) of the corner,
-        // where protecting balls shrink to the floor.
-        const double reach = size / (2 * std::sin(p.value * M_PI / 360));
-        m += "feature curves meet at " + fixed(p.value, 2) + " degrees; within " + format_number(reach) +
-             " of the corner they are closer than the curve size " + format_number(size) +
-             ", so protection shrinks to the floor " + format_number(plan.edge_min_size) +
-             " there and slivers are likely (--edge-min-size sets the floor)";
-        ++corners;
-        if (!sharpest || p.value < sharpest->value) sharpest = &p;
-        places.angle_bound.push_back({p.where, reach});
-        const std::string under = " under " + fixed(options.corner_angle, 0) + " degrees";
-        kind = &kind_of("feature corners where curves meet" + under, "feature corner where curves meet" + under);
-        value = fixed(p.value, 2) + " degrees";
-        if (sharpest == &p)
-          kind->consequence = "within " + format_number(reach) + " of the sharpest corner the curves are closer than the curve size " +
-                              format_number(size) + ", so protection shrinks to the floor " +
-                              format_number(plan.edge_min_size) + " there and slivers are likely (--edge-min-size sets the floor)";
-      } else if (check == Check::close_curves) {
-        if (p.value >= size) continue;  // the validator's distance is the largest size anywhere
-        m += "feature curves run " + format_number(p.value) + " apart, closer than the curve size " +
-             format_number(size) + ": protecting balls shrink to about " + format_number(p.value / 2) +
-             " along them, and the mesh is that fine there";
-        ++close;
-        if (!closest || p.value < closest->value) closest = &p;
-        // Balls can shrink that far (the floor is below half the gap): a
-        // thin layer's traces, resolved at a cost. A note each, one line in all.
-        if (p.value / 2 >= plan.edge_min_size) {
-          places.notes.push_back(std::move(m));
-          ++resolved_close;
-          continue;
-        }
-        m += "; the protecting-ball floor " + format_number(plan.edge_min_size) +
-             " is larger than that, so the two curves' balls overlap and protection may not finish there";
-        const std::string closer = " closer than twice the protecting-ball floor " + format_number(plan.edge_min_size);
-        kind = &kind_of("pairs of feature curves" + closer, "pair of feature curves" + closer);
-        value = format_number(p.value) + " apart";
-        kind->consequence = "the two curves' balls overlap there and protection may not finish (trim the curves, "
-                            "or a smaller --edge-min-size)";
-      } else if (check == Check::near_tangent) {
-        // The wedge is thinner than the size within h / (2 sin(a/2)) of the junction, like a corner.
-        places.angle_bound.push_back({p.where, size / (2 * std::sin(p.value * M_PI / 360))});
-        m += "surfaces meet at " + fixed(p.value, 2) +
-             " degrees along a junction: no tetrahedron in that wedge can have a dihedral angle above it";
-        kind = &kind_of("junctions where surfaces meet at small angles", "junction where surfaces meet at a small angle");
-        value = fixed(p.value, 2) + " degrees";
-        kind->consequence = "no tetrahedron in such a wedge can have a dihedral angle above the surfaces' angle";
-      } else {
-        m += "a feature edge of " + format_number(p.value) + " is shorter than the curve size " + format_number(size);
-        value = format_number(p.value) + " long";
-        if (p.value < plan.edge_min_size) {
-          m += " and than the protecting-ball floor " + format_number(plan.edge_min_size) +
-               ": protection will not resolve it, the mesh follows the curve there within the floor";
-          const std::string shorter = " shorter than the protecting-ball floor " + format_number(plan.edge_min_size);
-          kind = &kind_of("feature edges" + shorter, "feature edge" + shorter);
-          kind->consequence = "protection will not resolve them; the mesh follows the curves there within the floor";
-        } else {
-          m += ": protection shrinks to about its length there";
-          kind = &kind_of("feature edges shorter than the curve size", "feature edge shorter than the curve size");
-          kind->consequence = "protection shrinks to about their length there";
-        }
-      }
-      kind->places.emplace_back(&p, value);
-      places.notes.push_back(std::move(m));
-      last = kind;
-    }
-    // Problems past what the validator kept are counted, not seen: all but close curves are places.
-    if (check != Check::close_curves && last) last->unseen += report[check].count - report[check].problems.size();
-  }
-  for (Kind& kind : kinds) {
-    std::stable_sort(kind.places.begin(), kind.places.end(),
-                     [](const auto& a, const auto& b) { return a.first->value < b.first->value; });
-    const std::size_t count = kind.places.size() + kind.unseen;
-    std::string m = "hard places: " + std::to_string(count) + " " + (count == 1 ? kind.what_one : kind.what) + " (";
-    const std::size_t shown = std::min(kHardPlacesListed, kind.places.size());
-    m += shown == count ? "" : shown == 1 ? "the worst: " : "the worst " + std::to_string(shown) + ": ";
-    for (std::size_t i = 0; i < shown; ++i) {
-      const Problem& p = *kind.places[i].first;
-      m += (i ? "; " : "") + kind.places[i].second + " at " + format_point(p.where) + " on " + surfaces(p);
-    }
-    m += "): " + kind.consequence;
-    if (count > shown) m += kind.unseen ? " (geo-validate lists them all)" : " (-v lists them all)";
-    places.messages.push_back(std::move(m));
-  }
-  if (resolved_close > 0)
-    places.messages.push_back(std::to_string(resolved_close) + " pair" + (resolved_close == 1 ? "" : "s") +
-                              " of feature curves run closer than the curve size (closest " +
-                              format_number(closest->value) + " apart at " + format_point(closest->where) +
-                              "): protection and the mesh get as fine as half the gap there (-v lists them)");
-  if (closest) places.closest_curves = closest->value;
-  if (sharpest)
-    places.protection_summary += std::to_string(corners) + " feature corner" + (corners == 1 ? "" : "s") +
-                                 " under " + fixed(options.corner_angle, 0) + " degrees (smallest " + fixed(sharpest->value, 2) + " at " +
-                                 format_point(sharpest->where) + ")";
-  if (closest)
-    places.protection_summary += std::string(sharpest ? ", " : "") + std::to_string(close) + " pair" +
-                                 (close == 1 ? "" : "s") + " of close curves (closest " +
-                                 format_number(closest->value) + " apart at " + format_point(closest->where) + ")";
-  return places;
-}
-
 namespace {
 
-std::string gigabytes(double bytes) { return fixed(bytes / (1024.0 * 1024 * 1024), 2) + " GB"; }
+std::string gigabytes(double bytes) { return format_fixed(bytes / (1024.0 * 1024 * 1024), 2) + " GB"; }
 
 // Why a guard stopped CGAL, and what to change.
 std::string stop_explanation(const detail::MeshStopped& stopped, const Watchdog& watchdog, const MeshOptions& options,
@@ -327,7 +165,7 @@ std::string stop_explanation(const detail::MeshStopped& stopped, const Watchdog&
   else if (reason == StopReason::memory)
     why = "its memory use passed " + gigabytes(watchdog.memory_limit()) + " (--max-memory)";
   else
-    why = "the time limit of " + fixed(options.time_limit, 0) + " s was reached (--time-limit)";
+    why = "the time limit of " + format_fixed(options.time_limit, 0) + " s was reached (--time-limit)";
   if (stopped.phase == "protection") {
     // CGAL 5.5's protection shrinks balls where curves come close and may not finish there.
     why += "; CGAL's protection of the feature curves shrinks its balls where curves meet at small angles or "
@@ -354,61 +192,6 @@ std::size_t vertex_limit(const MeshOptions& options, const SizingPlan& plan) {
   const double budget = options.vertex_budget * std::max(kMinExpectedVertices, plan.expected_vertices);
   if (options.max_vertices != 0 && budget >= static_cast<double>(options.max_vertices)) return options.max_vertices;
   return static_cast<std::size_t>(std::llround(budget));
-}
-
-void check_mesh_options(const MeshOptions& options) {
-  // A finite number from lo to hi, or the option's error saying why.
-  auto within = [](const std::string& option, double value, double lo, double hi, const std::string& why) {
-    if (!(value >= lo && value <= hi))
-      throw Error(option, "got " + format_number(value) + ", expected " + format_number(lo) + " to " +
-                              format_number(hi) + why);
-  };
-  auto size = [](const std::string& option, double value) {
-    if (!(value > 0) || !std::isfinite(value))
-      throw Error(option, "got " + format_number(value) + ", expected a positive size");
-  };
-  if (options.cell_size) size("--cell-size", *options.cell_size);
-  for (const auto& [name, v] : options.stratum_cell_sizes) size("--cell-size " + name, v);
-  if (options.facet_size) size("--facet-size", *options.facet_size);
-  for (const auto& [name, v] : options.surface_facet_sizes) size("--facet-size " + name, v);
-  if (options.facet_distance) size("--facet-distance", *options.facet_distance);
-  for (const auto& [name, v] : options.surface_facet_distances) size("--facet-distance " + name, v);
-  if (options.edge_size) size("--edge-size", *options.edge_size);
-  if (options.edge_min_size && *options.edge_min_size != 0) size("--edge-min-size", *options.edge_min_size);
-  within("--facet-angle", options.facet_angle, 0, 30,
-         " degrees (0: no bound; CGAL's refinement is known to end only up to 30)");
-  within("--radius-edge", options.radius_edge, 2, 1000,
-         " (below 2 CGAL's refinement is not known to end; 2 is the default)");
-  within("--feature-angle", options.feature_angle, 0, 180, " degrees");
-  within("--grade", options.grade, 0, 100, " (0: no grading; 0.3 grows the cells by 30 percent of the distance)");
-  if (!(options.improvement.target_angle > 0 && options.improvement.target_angle < 70))
-    throw Error("--improve-angle", "must be between 0 and 70 degrees (a regular tetrahedron has 70.5), such as 12");
-  if (!(options.improvement.max_angle > 70.6 && options.improvement.max_angle < 180))
-    throw Error("--improve-max-angle", "must be between 70.6 and 180 degrees (a regular tetrahedron has 70.5), such as 160");
-  within("--improve-passes", options.improvement.max_passes, 0, 1e6, "");
-  within("--smooth", options.improvement.smoothing_sweeps, 0, 1000, " sweeps (0: no bulk stage)");
-  for (const auto& [name, o] : {std::pair<const char*, const OptimiserSettings*>{"odt", &options.odt},
-                                {"lloyd", &options.lloyd}, {"perturb", &options.perturb}, {"exude", &options.exude}}) {
-    const std::string option = std::string("--") + name;
-    within(option + "-time", o->time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
-    within(option + (o == &options.odt || o == &options.lloyd ? "-iterations" : "-steps"), o->max_iterations, 0,
-           std::numeric_limits<int>::max(), "");
-    if (o == &options.perturb || o == &options.exude)
-      within(option + "-bound", o->sliver_bound, 0, 70, " degrees (a regular tetrahedron has 70.5)");
-  }
-  within("--threads", options.threads, 0, 4096, " (0: all cores)");
-  if (options.vertex_budget != 0)
-    within("--vertex-budget", options.vertex_budget, 1, 1e6,
-           " times the vertices the sizes call for (0: no budget; the default is 100)");
-  within("--time-limit", options.time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
-  for (const auto& [phase, limit] : options.phase_time_limits) {
-    if (std::find(kBudgetedPhases.begin(), kBudgetedPhases.end(), phase) == kBudgetedPhases.end())
-      throw Error("--time-limit " + phase, "no such phase; the phases with a time limit are protection, "
-                                           "refinement and improve (the optimisers have --odt-time and the like)");
-    within("--time-limit " + phase, limit, 0, kLongestTimeLimit, " seconds (0: none)");
-  }
-  if (!(options.max_memory >= 0 || options.max_memory == -1) || !std::isfinite(options.max_memory))
-    throw Error("--max-memory", "must be 0 (none) or a size such as 4G");
 }
 
 MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& options, const ProgressCallback& progress,
@@ -461,12 +244,12 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       const StratumThickness& t = plan.thickness[id];
       const Subdomain* s = complex.find_subdomain(static_cast<int>(id));
       note("stratum " + std::to_string(id) + (s && !s->name.empty() ? " '" + s->name + "'" : "") +
-           ": thickness " + fixed(t.thickness, 4) + " (min " + fixed(t.minimum, 4) + ", median " +
-           fixed(t.median, 4) + ", " + std::to_string(t.samples) + " samples), cell size " +
-           fixed(plan.cell_size[id], 4));
+           ": thickness " + format_fixed(t.thickness, 4) + " (min " + format_fixed(t.minimum, 4) + ", median " +
+           format_fixed(t.median, 4) + ", " + std::to_string(t.samples) + " samples), cell size " +
+           format_fixed(plan.cell_size[id], 4));
     }
-    note("edge size " + (plan.edge_size ? fixed(*plan.edge_size, 4) : std::string("per curve")) +
-         ", protecting-ball floor " + fixed(plan.edge_min_size, 5));
+    note("edge size " + (plan.edge_size ? format_fixed(*plan.edge_size, 4) : std::string("per curve")) +
+         ", protecting-ball floor " + format_fixed(plan.edge_min_size, 5));
   }
 
   phase_start = std::chrono::steady_clock::now();
@@ -488,7 +271,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   const std::vector<PatchSource> patches = patch_sources(complex);
   const std::size_t limit = vertex_limit(options, plan);
   if (note)
-    note("the sizes call for about " + fixed(plan.expected_vertices, 0) + " vertices; meshing stops at " +
+    note("the sizes call for about " + format_fixed(plan.expected_vertices, 0) + " vertices; meshing stops at " +
          std::to_string(limit) + (limit == options.max_vertices ? " (--max-vertices)" : " (--vertex-budget)"));
   // CGAL's mesher, then the sliver removal, with `run_options` (the options,
   // or the options with one thread when the parallel mesh is redone), its
@@ -539,9 +322,9 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
           r.flat_on_surfaces > 0 ? std::to_string(r.flat_on_surfaces) + " of them under flat tetrahedra on a surface, " : "";
       const double target = options.improvement.target_angle;
       phase.outcome = std::to_string(r.slivers_before) + " -> " + std::to_string(r.slivers_after) + " below " +
-                      fixed(target, 1) + " or above " + fixed(options.improvement.max_angle, 1) + " deg, min " +
-                      fixed(r.min_dihedral_before, 2) + " -> " + fixed(r.min_dihedral_after, 2) + ", max " +
-                      fixed(r.max_dihedral_before, 2) + " -> " + fixed(r.max_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
+                      format_fixed(target, 1) + " or above " + format_fixed(options.improvement.max_angle, 1) + " deg, min " +
+                      format_fixed(r.min_dihedral_before, 2) + " -> " + format_fixed(r.min_dihedral_after, 2) + ", max " +
+                      format_fixed(r.max_dihedral_before, 2) + " -> " + format_fixed(r.max_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
                       " edge removals, " + flats + std::to_string(r.face_flips) + " face flips, " +
                       std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) +
                       " contractions, " + std::to_string(r.edge_splits) + " splits, " + std::to_string(r.passes) +
@@ -571,7 +354,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (flat > 0) {
       if (warn)
         warn("CGAL's parallel mesher left " + std::to_string(flat) + " flat tetrahedra (a dihedral angle under " +
-             fixed(kFlatDegrees, 0) + " degree) that the sliver removal cannot remove, away from any hard place; "
+             format_fixed(kFlatDegrees, 0) + " degree) that the sliver removal cannot remove, away from any hard place; "
              "meshing again with one thread");
       MeshOptions sequential = options;
       sequential.threads = 1;
@@ -589,8 +372,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (v.relative_error <= 0.01 || v.model_volume <= 0) continue;
     if (warn)
       warn("stratum " + std::to_string(v.id) + (v.name.empty() ? "" : " '" + v.name + "'") + ": mesh volume " +
-           fixed(v.mesh_volume, 6) + " differs from the volume its surfaces enclose, " + fixed(v.model_volume, 6) +
-           ", by " + fixed(100 * v.relative_error, 2) + " percent; try a smaller --facet-distance on its surfaces");
+           format_fixed(v.mesh_volume, 6) + " differs from the volume its surfaces enclose, " + format_fixed(v.model_volume, 6) +
+           ", by " + format_fixed(100 * v.relative_error, 2) + " percent; try a smaller --facet-distance on its surfaces");
   }
   result.min_dihedral = 180;
   const auto& v = result.mesh.vertices;
@@ -619,7 +402,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     const std::size_t elsewhere = result.below_5_degrees - result.below_5_at_hard_places;
     std::string m = std::to_string(result.below_5_degrees) +
                     " tetrahedra with a dihedral angle under 5 degrees remain (smallest " +
-                    fixed(result.min_dihedral, 2) + ")";
+                    format_fixed(result.min_dihedral, 2) + ")";
     if (result.below_5_at_hard_places > 0)
       m += ", " + std::to_string(result.below_5_at_hard_places) +
            " of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles";

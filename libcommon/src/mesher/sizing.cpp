@@ -14,9 +14,10 @@
 
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
-#include "geotet/mesher.hpp"
 #include "geotet/quality.hpp"
-#include "mesh_cgal.hpp"
+#include "message_numbers.hpp"
+#include "sizing.hpp"
+#include "surface_index.hpp"
 
 namespace geotet {
 
@@ -112,14 +113,6 @@ void check_surface_keys(const SurfaceComplex& complex, const std::map<std::strin
 }
 
 }  // namespace
-
-// Four significant digits: sizes and thicknesses in messages.
-std::string detail::format_number(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
-}
 
 void check_meshable(const SurfaceComplex& complex) {
   bool any_inside = false;

@@ -1,10 +1,11 @@
 // SurfaceIndex: the complex's triangles in a TriangleSearch (spatial.hpp),
 // with the pairs, for the thickness of the strata (ray lengths), point
 // location (which stratum holds a point) and distances to the input surfaces.
+#include "surface_index.hpp"
+
 #include <cmath>
 
 #include "geotet/geometry.hpp"
-#include "geotet/mesher.hpp"
 #include "geotet/spatial.hpp"
 
 namespace geotet {

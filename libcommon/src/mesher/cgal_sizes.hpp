@@ -1,0 +1,168 @@
+// The sizes CGAL's criteria ask for, by CGAL's indices: the plan's sizes per
+// subdomain, patch, curve and corner, the grading field from the surface
+// mesh, and the functors CGAL calls. Private to the mesher.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "cgal_domain.hpp"
+#include "geotet/geometry.hpp"
+#include "geotet/progress.hpp"
+#include "size_field.hpp"
+
+namespace geotet::detail {
+
+// The sizes by CGAL index (patch ids are CGAL's, after detect_features).
+struct SizeTables {
+  std::vector<double> cell;            // by subdomain id
+  std::vector<double> facet_size;      // by CGAL patch id
+  std::vector<double> facet_distance;  // by CGAL patch id
+  std::vector<double> curve;           // by curve id
+  std::map<int, double> corner;        // by corner id
+  double fallback = 1;                 // the smallest size, for indices not in the tables
+
+  static double lookup(const std::vector<double>& table, int i, double fallback) {
+    return i >= 0 && static_cast<std::size_t>(i) < table.size() && table[i] > 0 ? table[i] : fallback;
+  }
+};
+
+// With --grade: the cell size follows the surface mesh. The surfaces are
+// refined first (cells unbounded); then each surface triangle seeds a size
+// field (size_field.hpp) with the circumradius of a regular tetrahedron on
+// its mean edge, grown at `rate` away from it, and the cells are refined
+// within the smaller of that and their stratum's size. Today's surface
+// triangles, not the facet size asked for: on curved surfaces the facet
+// distance makes them smaller, and cells the stratum's size beside them are
+// where the bulk's quality was lost (RING A1 with default sizes: three
+// quarters of the tetrahedra had all four vertices on surfaces).
+struct Grading {
+  double rate = 0;
+  std::unique_ptr<SizeField> field;  // set between the two refinements
+};
+
+// Publishes the triangulation's counts for the progress ticker every 1024th
+// size query, from the thread that asks: with one thread the mesher's own
+// (a triangulation is not to be read from another thread while it grows),
+// with several CGAL's workers, through the atomic counts CGAL's own vertex
+// limit reads there. No counts: nothing to do (stderr is not a terminal).
+struct LiveSampler {
+  LiveCounts* counts = nullptr;
+  std::function<void(LiveCounts&)> sample;
+  void tick() const {
+    thread_local unsigned calls = 0;
+    if (counts && (++calls & 1023) == 0) sample(*counts);
+  }
+};
+
+struct CellSize {
+  const SizeTables* t;
+  const Grading* grading;
+  const LiveSampler* live;
+  double operator()(const K::Point_3& p, int, const Index& index) const {
+    live->tick();
+    const double size = SizeTables::lookup(t->cell, index, t->fallback);
+    return grading->field ? std::min(size, grading->field->at(Point{p.x(), p.y(), p.z()})) : size;
+  }
+};
+struct FacetSize {
+  const SizeTables* t;
+  const LiveSampler* live;
+  double operator()(const K::Point_3&, int, const Index& index) const {
+    live->tick();
+    return SizeTables::lookup(t->facet_size, index, t->fallback);
+  }
+};
+struct FacetDistance {
+  const SizeTables* t;
+  double operator()(const K::Point_3&, int, const Index& index) const {
+    return SizeTables::lookup(t->facet_distance, index, t->fallback);
+  }
+};
+struct EdgeSize {
+  const SizeTables* t;
+  double operator()(const K::Point_3&, int dim, const Index& index) const {
+    if (dim < 0) dim = -1 - dim;  // CGAL's marker for special balls
+    if (dim == 0) {
+      const auto it = t->corner.find(index);
+      return it != t->corner.end() ? it->second : t->fallback;
+    }
+    return SizeTables::lookup(t->curve, index, t->fallback);
+  }
+};
+
+// The plan's sizes by CGAL's indices. Curves: the given edge size, or the
+// smallest facet size of the patches they border; corners: the smallest size
+// of their curves.
+inline SizeTables make_size_tables(const Domain& domain, const SizingPlan& plan,
+                                   const std::vector<std::size_t>& patch_of_cgal) {
+  SizeTables sizes;
+  sizes.cell = plan.cell_size;
+  sizes.fallback = std::numeric_limits<double>::infinity();
+  for (double s : plan.cell_size) sizes.fallback = s > 0 ? std::min(sizes.fallback, s) : sizes.fallback;
+  sizes.facet_size.assign(patch_of_cgal.size(), 0);
+  sizes.facet_distance.assign(patch_of_cgal.size(), 0);
+  for (std::size_t pid = 0; pid < patch_of_cgal.size(); ++pid) {
+    if (patch_of_cgal[pid] == SurfaceIndex::npos) continue;
+    sizes.facet_size[pid] = plan.patch_facet_size[patch_of_cgal[pid]];
+    sizes.facet_distance[pid] = plan.patch_facet_distance[patch_of_cgal[pid]];
+    sizes.fallback = std::min(sizes.fallback, sizes.facet_size[pid]);
+  }
+  std::vector<std::tuple<int, std::pair<K::Point_3, Index>, std::pair<K::Point_3, Index>>> curves;
+  domain.get_curves(std::back_inserter(curves));
+  for (const auto& curve : curves) {
+    const int c = std::get<0>(curve);
+    if (c < 0) continue;
+    if (static_cast<std::size_t>(c) >= sizes.curve.size()) sizes.curve.resize(c + 1, 0);
+    double size = std::numeric_limits<double>::infinity();
+    if (plan.edge_size) {
+      size = *plan.edge_size;
+    } else {
+      for (int pid : domain.get_incidences(c)) size = std::min(size, SizeTables::lookup(sizes.facet_size, pid, sizes.fallback));
+      if (!std::isfinite(size)) size = sizes.fallback;
+    }
+    sizes.curve[c] = size;
+  }
+  std::vector<std::pair<int, K::Point_3>> corners;
+  domain.get_corners(std::back_inserter(corners));
+  for (const auto& [corner, point] : corners) {
+    std::vector<int> incident;
+    domain.get_corner_incident_curves(corner, std::back_inserter(incident));
+    double size = std::numeric_limits<double>::infinity();
+    for (int c : incident) size = std::min(size, SizeTables::lookup(sizes.curve, c, sizes.fallback));
+    sizes.corner[corner] = std::isfinite(size) ? size : sizes.fallback;
+  }
+  return sizes;
+}
+
+// The size field of the surface mesh in c3t3 (Grading, above).
+template <class C3t3>
+std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, double rate) {
+  constexpr double kRegularCircumradiusPerEdge = 0.6123724356957945;  // sqrt(6) / 4
+  std::vector<SizeField::Seed> seeds;
+  seeds.reserve(c3t3.number_of_facets_in_complex());
+  Point lo{0, 0, 0}, hi{0, 0, 0};
+  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
+    std::array<Point, 3> p;
+    for (int k = 0; k < 3; ++k) {
+      const auto& q = f->first->vertex((f->second + 1 + k) & 3)->point().point();
+      p[k] = Point{q.x(), q.y(), q.z()};
+    }
+    const double edge = (distance(p[0], p[1]) + distance(p[1], p[2]) + distance(p[2], p[0])) / 3;
+    const Point centre = (1.0 / 3) * (p[0] + p[1] + p[2]);
+    if (seeds.empty()) lo = hi = centre;
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], centre[a]), hi[a] = std::max(hi[a], centre[a]);
+    seeds.push_back({centre, kRegularCircumradiusPerEdge * edge});
+  }
+  return std::make_unique<SizeField>(seeds, lo, hi, rate);
+}
+
+}  // namespace geotet::detail

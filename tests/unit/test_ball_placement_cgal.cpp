@@ -1,0 +1,139 @@
+// Our layout of the protecting balls (ball_placement.hpp) judged by CGAL's
+// own check: CGAL's refine_balls, a private member of its protection, run on
+// our inserted balls must change none of them. Only this test reaches the
+// private member (cgal_adapter.hpp, item 8); geo-mesh never does. Also pins
+// the constants ball_placement.hpp copies from CGAL 5.5.
+#define GEOTET_CGAL_PRIVATE_ACCESS 1
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <iostream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geotet/mesher.hpp"
+#include "geotet/model_io.hpp"
+#include "mesher/cgal_adapter.hpp"
+#include "mesher/cgal_domain.hpp"
+#include "mesher/cgal_protection.hpp"
+#include "mesher/cgal_sizes.hpp"
+#include "mesher/sizing.hpp"
+#include "mesher/surface_index.hpp"
+
+namespace {
+
+using namespace geotet;
+using namespace geotet::detail;
+
+using C3t3 = C3t3Of<CGAL::Sequential_tag>;
+using Protection = cgal_adapter::Protection<C3t3, Domain, EdgeSize>;
+using VertexSet = boost::unordered_set<C3t3::Vertex_handle, CGAL::Hash_handles_with_or_without_timestamps>;
+
+}  // namespace
+
+GEOTET_EXPOSE_REFINE_BALLS(Protection, VertexSet)
+
+namespace {
+
+bool exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+// The balls of the triangulation: centre and weight, sorted.
+std::vector<std::pair<K::Point_3, double>> balls_of(const C3t3& c3t3) {
+  std::vector<std::pair<K::Point_3, double>> balls;
+  const auto& tr = c3t3.triangulation();
+  for (auto v : tr.finite_vertex_handles()) balls.emplace_back(tr.point(v).point(), tr.point(v).weight());
+  std::sort(balls.begin(), balls.end());
+  return balls;
+}
+
+struct Judged {
+  PlacementReport placement;
+  std::size_t changed = 0;  // balls CGAL's check added, removed or resized
+};
+
+// Lays out and inserts our balls as geo-mesh does with default options
+// (mesher.cpp's sizes, mesh_cgal.cpp's domain), then runs CGAL's check.
+Judged judge(const SurfaceComplex& complex, const MeshOptions& options) {
+  const std::vector<PatchSource> patches = patch_sources(complex);
+  const SurfaceIndex index(complex);
+  const SizingPlan plan = plan_sizes(complex, options, measure_thickness(complex, thickness_samples(complex, index)));
+  CGAL::get_default_random() = CGAL::Random(0);
+  CGAL::Random random(0);
+  BuiltDomain built = build_domain(complex, patches, round_offset(complex), options.feature_angle, &random);
+  const SizeTables sizes = make_size_tables(*built.domain, plan, built.patch_of_cgal);
+  C3t3 c3t3;
+  CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
+  std::atomic<bool> stop{false};
+  std::vector<C3t3::Vertex_handle> inserted;
+  Judged judged;
+  judged.placement = protect_placed(c3t3, *built.domain, EdgeSize{&sizes}, plan.edge_min_size, options.max_vertices,
+                                    &error, &stop, nullptr, &inserted);
+  if (!judged.placement.placed) return judged;
+  const auto before = balls_of(c3t3);
+  Protection protection(c3t3, *built.domain, EdgeSize{&sizes}, plan.edge_min_size, options.max_vertices, &error,
+                        &stop);
+  auto& unchecked = protection.*exposed(cgal_adapter::UncheckedVerticesOf<Protection, VertexSet>{});
+  unchecked.insert(inserted.begin(), inserted.end());  // as after CGAL's own placement: every ball
+  (protection.*exposed(cgal_adapter::RefineBallsOf<Protection>{}))();
+  const auto after = balls_of(c3t3);
+  std::vector<std::pair<K::Point_3, double>> differ;
+  std::set_symmetric_difference(before.begin(), before.end(), after.begin(), after.end(), std::back_inserter(differ));
+  judged.changed = differ.size();
+  return judged;
+}
+
+void expect_cgal_changes_nothing(const std::string& path, const MeshOptions& options, const std::string& label) {
+  const Judged judged = judge(read_models({path}), options);
+  std::cout << "[ balls    ] " << label << ": " << judged.placement.balls << " balls in " << judged.placement.rounds
+            << " rounds, " << judged.placement.special << " at the floor; CGAL's check changed " << judged.changed
+            << "\n";
+  EXPECT_TRUE(judged.placement.settled) << label << ": the layout broke CGAL's rules after "
+                                        << judged.placement.rounds << " rounds";
+  ASSERT_TRUE(judged.placement.placed) << label;
+  EXPECT_GT(judged.placement.balls, 0u) << label;
+  EXPECT_EQ(judged.changed, 0u) << label << ": CGAL's refine_balls changed our balls";
+}
+
+}  // namespace
+
+TEST(CgalAdapter, BallRulesAreCgals) {
+  EXPECT_EQ(cgal_ball_rules::kWeightModifier, cgal_adapter::cgal_constants::weight_modifier);
+  EXPECT_EQ(cgal_ball_rules::kMinIntersectionFactor, cgal_adapter::cgal_constants::min_intersection_factor);
+  EXPECT_EQ(cgal_ball_rules::kDistanceDivisor, cgal_adapter::cgal_constants::distance_divisor);
+}
+
+// On every testdata model at its default sizes (the faulted model's close
+// curves, the lens's closed curves, the hard corner's 1-degree branch line)
+// and at the bench size.
+TEST(MesherProtection, CgalsCheckChangesNoneOfOurBalls) {
+  for (const std::string model : {"layercake", "lens", "faulted", "hardcorner"}) {
+    const std::string path = std::string(GEOTET_SOURCE_DIR) + "/testdata/" + model + ".gtc";
+    ASSERT_TRUE(exists(path)) << path;
+    expect_cgal_changes_nothing(path, MeshOptions{}, model + ", defaults");
+  }
+  MeshOptions bench;
+  bench.cell_size = 2.2;
+  expect_cgal_changes_nothing(std::string(GEOTET_SOURCE_DIR) + "/testdata/faulted.gtc", bench,
+                              "faulted, cell size 2.2");
+}
+
+// The same judge on the real models (../shared/data; skipped where absent):
+// RING A1, A2 (curves 35 apart, over a thousand balls at the floor) and A5.
+TEST(MesherProtection, CgalsCheckChangesNoneOfOurBallsOnRingModels) {
+  bool any = false;
+  for (const char* model :
+       {"ringmesh_modelA1/modelA1.ml", "ringmesh_modelA2/modelA2.ml", "ringmesh_modelA5/modelA5.ml"}) {
+    const std::string path = std::string(GEOTET_SHARED_DATA) + "/" + model;
+    if (!exists(path)) continue;
+    any = true;
+    expect_cgal_changes_nothing(path, MeshOptions{}, model);
+  }
+  if (!any) GTEST_SKIP() << "the RING models are absent";
+}
