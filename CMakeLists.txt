@@ -48,8 +48,6 @@ if(CGAL_VERSION VERSION_LESS 5.5 OR CGAL_VERSION VERSION_GREATER_EQUAL 5.6)
                       "docs/DEVELOPING.md says what a move to another CGAL takes.")
 endif()
 find_package(TBB REQUIRED CONFIG)
-find_package(Eigen3 REQUIRED CONFIG)
-find_package(OpenMesh REQUIRED CONFIG)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
 
 add_subdirectory(libcommon)

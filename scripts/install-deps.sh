@@ -5,9 +5,8 @@ set -euo pipefail
 
 packages=(
   g++ make cmake pkg-config
-  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev  # CGAL and its number types
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev  # CGAL and its number types
   libtbb-dev            # parallel meshing
-  libopenmesh-dev       # surface half-edge structures
   libvtk9-dev           # .vtp/.vtk readers, .vtu writer, vtkMeshQuality cross-check
   libcli11-dev          # command lines
   libgtest-dev libgmock-dev googletest  # unit tests
