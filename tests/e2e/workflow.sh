@@ -31,6 +31,7 @@ expect_in out "--seeds faulted/faulted.seeds"
 start=$SECONDS
 run 0 flow main -j2
 echo "make -j2: $((SECONDS - start)) s"
+cp err make_main.err  # what the tools said, for the README check below
 for f in $outputs; do [ -s "main/$f" ] || fail "make did not write $f"; done
 ls main/plots/*.svg >/dev/null 2>&1 || fail "no quality plots"
 expect_in main/quality.txt "Result: PASS"
@@ -52,6 +53,30 @@ assert [l.split(" (")[0] for l in legend] == ["L1", "thin1", "L2", "thin2", "L3"
 print(f"model.svg: {len(polygons)} triangles, legend {legend}")
 EOF
 no_temporaries main
+# The README quotes this run (the bundled example): its counts, the quality
+# summary's rows and mesh2flac3d's line must be this run's; times are the
+# machine's and are left out.
+run 0 mesh2flac3d -v main/model.mesh -o readme_check.f3grid
+cp err mesh2flac3d.err
+python3 - "$SRC/README.md" make_main.err main/quality.txt mesh2flac3d.err <<'EOF'
+import re, sys
+readme, make_err, quality, flac_err = (open(f).read() for f in sys.argv[1:])
+def timeless(line):
+    return re.sub(r" in [0-9.]+ s;", ";", line)
+quoted = [l for l in readme.splitlines() if l.startswith("geo-mesh: ") and " feature edges in " in l]
+made = [l for l in make_err.splitlines() if l.startswith("geo-mesh: ") and " feature edges in " in l]
+assert len(quoted) == 1 and len(made) == 1, (quoted, made)
+assert timeless(quoted[0]) == timeless(made[0]), f"README: {quoted[0]}\nthis run: {made[0]}"
+block = readme.split("Quality summary (geo-quality):\n", 1)[1].split("Result: PASS", 1)[0]
+rows = [l for l in block.splitlines() if l.strip() and l.strip() != "..."]
+assert len(rows) >= 10, rows
+for row in rows:
+    assert row in quality.splitlines(), f"README's quality row is not this run's: {row!r}"
+wrote = re.search(r"`mesh2flac3d -v` prints `(wrote [^`]*)`", readme)
+assert wrote, "README no longer quotes mesh2flac3d -v"
+assert f"mesh2flac3d: {wrote.group(1)}" in flac_err.splitlines(), f"README: {wrote.group(1)}\nthis run: {flac_err}"
+print(f"README's example: {len(rows)} quality rows, the geo-mesh and mesh2flac3d lines are this run's")
+EOF
 # Every group the FLAC3D snippet of mesh2flac3d(1) names is in the example's grid.
 sed -n 's/.*range group "\([^"]*\)" slot "\([^"]*\)".*/\1 \2/p' "$SRC/man/mesh2flac3d.1" | sort -u > snippet_groups.txt
 [ "$(grep -c . snippet_groups.txt)" -ge 8 ] || fail "the man page's FLAC3D snippet names fewer groups than expected"
