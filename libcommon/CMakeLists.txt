@@ -14,10 +14,7 @@ add_library(geotet_common STATIC
   src/atomic_output.cpp
   src/tool.cpp
   src/cli_io.cpp
-  src/tet_mesh.cpp
-  src/mesh_readers.cpp
-  src/flac3d.cpp
-  src/vtu.cpp
+  src/mesh_topology.cpp
   src/quality.cpp
   src/quality_requirements.cpp
   src/quality_report.cpp
@@ -39,6 +36,12 @@ add_library(geotet_common STATIC
   src/formats/ply.cpp
   src/formats/vtk_polydata.cpp
   src/formats/vtk_size_checks.cpp
+  src/mesh_formats/mesh_format.cpp
+  src/mesh_formats/medit.cpp
+  src/mesh_formats/gmsh.cpp
+  src/mesh_formats/vtu.cpp
+  src/mesh_formats/flac3d.cpp
+  src/mesh_formats/mesh_io.cpp
 )
 target_include_directories(geotet_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(geotet_common PUBLIC GEOTET_VERSION="${PROJECT_VERSION}")

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "geotet/error.hpp"
-#include "geotet/mesh_readers.hpp"
+#include "geotet/gmsh.hpp"
+#include "geotet/medit.hpp"
 #include "geotet/model_io.hpp"
-#include "geotet/tet_mesh.hpp"
 #include "geotet/vtu.hpp"
 
 namespace geotet::fuzz {

@@ -15,9 +15,11 @@
 #include "geotet/error.hpp"
 #include "geotet/flac3d.hpp"
 #include "geotet/geometry.hpp"
-#include "geotet/mesh_readers.hpp"
+#include "geotet/gmsh.hpp"
+#include "geotet/medit.hpp"
+#include "geotet/mesh_io.hpp"
+#include "geotet/mesh_topology.hpp"
 #include "geotet/model_io.hpp"
-#include "geotet/tet_mesh.hpp"
 #include "geotet/vtu.hpp"
 
 using namespace geotet;

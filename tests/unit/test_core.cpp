@@ -16,8 +16,9 @@
 
 #include "geotet/atomic_output.hpp"
 #include "geotet/error.hpp"
+#include "geotet/geometry.hpp"
+#include "geotet/medit.hpp"
 #include "geotet/model_io.hpp"
-#include "geotet/tet_mesh.hpp"
 #include "geotet/text_reader.hpp"
 
 using namespace geotet;

@@ -9,6 +9,7 @@
 
 #include "geotet/atomic_output.hpp"
 #include "geotet/cli_io.hpp"
+#include "geotet/medit.hpp"
 #include "geotet/mesher.hpp"
 #include "geotet/tool.hpp"
 

@@ -10,7 +10,7 @@
 #include "geotet/atomic_output.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/quality.hpp"
-#include "geotet/tet_mesh.hpp"
+#include "geotet/medit.hpp"
 #include "geotet/tool.hpp"
 
 namespace {

@@ -1,7 +1,7 @@
 // mesh2flac3d: a tetrahedral mesh (Medit, Gmsh, VTK) as a FLAC3D grid.
 #include "geotet/atomic_output.hpp"
 #include "geotet/flac3d.hpp"
-#include "geotet/mesh_readers.hpp"
+#include "geotet/mesh_io.hpp"
 #include "geotet/tool.hpp"
 
 int main(int argc, char** argv) {

@@ -1,6 +1,6 @@
 // mesh2vtu: a tetrahedral mesh (Medit, Gmsh, VTK) as a VTK XML unstructured grid.
 #include "geotet/atomic_output.hpp"
-#include "geotet/mesh_readers.hpp"
+#include "geotet/mesh_io.hpp"
 #include "geotet/quality.hpp"
 #include "geotet/tool.hpp"
 #include "geotet/vtu.hpp"

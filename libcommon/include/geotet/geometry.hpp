@@ -23,6 +23,9 @@ inline double distance(const Point& a, const Point& b) { return norm(a - b); }
 // (b-a)x(c-a): twice the area, pointing to the triangle's front side.
 inline Point area_normal(const Point& a, const Point& b, const Point& c) { return cross(b - a, c - a); }
 
+// Signed volume of a tetrahedron: det[p1-p0, p2-p0, p3-p0] / 6.
+double signed_volume(const Point& p0, const Point& p1, const Point& p2, const Point& p3);
+
 // "(x, y, z)" with 10 significant digits, for messages.
 std::string format_point(const Point& p);
 

@@ -1,19 +1,16 @@
-// A tetrahedral mesh with the Medit .mesh contents GeoTet uses: vertices,
+// A tetrahedral mesh with the contents GeoTet uses: vertices,
 // boundary/interface triangles (ref = input surface id), tetrahedra (ref =
-// subdomain id), feature edges, and the names carried in comment lines
-// ("# subdomain 3 sandstone", "# surface 7 fault_1").
+// subdomain id), feature edges, and the names of subdomains and surfaces.
+// Read and written by the mesh formats (mesh_io.hpp, medit.hpp, vtu.hpp, ...).
 #pragma once
 
 #include <array>
 #include <cstdint>
-#include <istream>
 #include <map>
-#include <ostream>
 #include <string>
 #include <vector>
 
 #include "geotet/model.hpp"
-#include "geotet/progress.hpp"
 
 namespace geotet {
 
@@ -33,20 +30,8 @@ struct TetMesh {
   std::map<int, std::string> surface_names;
 };
 
-struct MeshReadOptions {
-  std::size_t max_elements = 500'000'000;
-  ProgressCallback progress;    // "reading", as the share of input_bytes read
-  std::uint64_t input_bytes = 0;  // the input's size, when known (read_any_mesh sets it for files)
-};
-
-// Medit ASCII .mesh (MeshVersionFormatted 1 or 2). Indices are 1-based in the
-// file, 0-based in memory. Unknown sections are skipped; errors name file:line.
-TetMesh read_medit(std::istream& in, const std::string& label, const MeshReadOptions& options = {});
-TetMesh read_medit_file(const std::string& path, const MeshReadOptions& options = {});
-// Writes coordinates losslessly (max_digits10) and the name comments.
-void write_medit(std::ostream& out, const TetMesh& mesh, const ProgressCallback& progress = {});
-
-// Signed volume of a tetrahedron: det[p1-p0, p2-p0, p3-p0] / 6.
-double signed_volume(const Point& p0, const Point& p1, const Point& p2, const Point& p3);
-
 }  // namespace geotet
+
+// Transitional: tests/unit/test_mesher.cpp (the mesher's owner's file) reaches
+// write_medit through this header. Drop this line once it includes medit.hpp.
+#include "geotet/medit.hpp"

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "geotet/mesh_readers.hpp"
+#include "geotet/mesh_format.hpp"
 #include "geotet/tet_mesh.hpp"
 
 namespace geotet {

@@ -4,7 +4,7 @@
 // fails. So the declared sizes are checked against the file's size and
 // max_elements first, and legacy cell lists against their own declarations,
 // each failure a ParseError at "file:line". Used by the VTK readers
-// (vtk_polydata.cpp, vtu.cpp); the checks are in vtk_size_checks.cpp.
+// (vtk_polydata.cpp, mesh_formats/vtu.cpp); the checks are in vtk_size_checks.cpp.
 #pragma once
 
 #include <cstddef>

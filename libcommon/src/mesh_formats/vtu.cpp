@@ -32,9 +32,9 @@
 #include <sstream>
 
 #include "geotet/error.hpp"
-#include "geotet/flac3d.hpp"
+#include "geotet/mesh_topology.hpp"
 #include "geotet/text_reader.hpp"
-#include "formats/vtk_size_checks.hpp"
+#include "../formats/vtk_size_checks.hpp"
 
 namespace geotet {
 

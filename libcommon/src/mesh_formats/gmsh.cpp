@@ -1,69 +1,13 @@
-#include "geotet/mesh_readers.hpp"
+#include "geotet/gmsh.hpp"
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <iterator>
-#include <limits>
 #include <map>
-#include <sstream>
 #include <unordered_map>
 
 #include "geotet/error.hpp"
 #include "geotet/text_reader.hpp"
-#include "geotet/vtu.hpp"
 
 namespace geotet {
-
-const char* to_string(MeshFormat format) {
-  switch (format) {
-    case MeshFormat::automatic: return "auto";
-    case MeshFormat::medit: return "mesh";
-    case MeshFormat::gmsh: return "msh";
-    case MeshFormat::vtu: return "vtu";
-  }
-  return "?";
-}
-
-namespace {
-
-// --input-format names and file extensions alike.
-constexpr std::pair<const char*, MeshFormat> kFormatNames[] = {
-    {"mesh", MeshFormat::medit}, {"medit", MeshFormat::medit}, {"msh", MeshFormat::gmsh},
-    {"gmsh", MeshFormat::gmsh},  {"vtu", MeshFormat::vtu}};
-
-MeshFormat format_named(const std::string& lower_name) {
-  for (const auto& [name, format] : kFormatNames)
-    if (lower_name == name) return format;
-  return MeshFormat::automatic;
-}
-
-}  // namespace
-
-MeshFormat mesh_format_from_name(const std::string& name) {
-  const std::string n = to_lower(name);
-  const MeshFormat format = format_named(n);
-  if (format == MeshFormat::automatic && n != "auto")
-    throw Error("--input-format", "unknown mesh format " + quote(name) + "; expected auto, mesh, msh or vtu");
-  return format;
-}
-
-MeshFormat mesh_format_from_path(const std::string& path) {
-  const std::string name = path.substr(path.find_last_of('/') + 1);  // npos + 1 is 0
-  const auto dot = name.find_last_of('.');
-  return dot == std::string::npos ? MeshFormat::automatic : format_named(to_lower(name.substr(dot + 1)));
-}
-
-MeshFormat mesh_format_from_content(std::string_view head) {
-  if (head.substr(0, 3) == "\xEF\xBB\xBF") head.remove_prefix(3);
-  while (!head.empty() && (head.front() == ' ' || head.front() == '\t' || head.front() == '\r' || head.front() == '\n'))
-    head.remove_prefix(1);
-  if (head.substr(0, 20) == "MeshVersionFormatted") return MeshFormat::medit;
-  if (head.substr(0, 11) == "$MeshFormat") return MeshFormat::gmsh;
-  if (head.substr(0, 5) == "<?xml" || head.substr(0, 8) == "<VTKFile") return MeshFormat::vtu;
-  return MeshFormat::automatic;
-}
 
 namespace {
 
@@ -382,60 +326,10 @@ class GmshReader {
   std::size_t higher_order_ = 0, quadrangles_ = 0, unknown_ = 0, multi_physical_volumes_ = 0;
 };
 
-std::string read_all(std::istream& in) { return std::string(std::istreambuf_iterator<char>(in), {}); }
-
 }  // namespace
 
 TetMesh read_gmsh(std::istream& in, const std::string& label, const MeshReadOptions& options, MeshReadReport* report) {
   return GmshReader(in, label, options, report).read();
-}
-
-TetMesh read_any_mesh(const std::string& path, MeshFormat format, const MeshReadOptions& options, MeshReadReport* report) {
-  if (format == MeshFormat::automatic) format = mesh_format_from_path(path);
-  const bool from_stdin = path == "-";
-  const std::string label = from_stdin ? "<stdin>" : path;
-  std::ifstream file;
-  std::istringstream buffered;
-  std::istream* in = &std::cin;
-  if (!from_stdin) {
-    file.open(path, std::ios::binary);
-    if (!file) throw Error(path, "cannot open the file (does it exist, and may you read it?)");
-    in = &file;
-  }
-  if (format == MeshFormat::automatic) {
-    // Sniff the first bytes; standard input cannot be rewound, so it is buffered.
-    std::string head(256, '\0');
-    if (from_stdin) {
-      buffered.str(read_all(std::cin));
-      in = &buffered;
-    }
-    in->read(head.data(), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(in->gcount()));
-    in->clear();
-    in->seekg(0);
-    if (head.empty()) {
-      if (from_stdin) check_pipe_input(label, true);  // the command before failed and said why
-      throw ParseError(label, "the file is empty; expected a mesh (.mesh, .msh or .vtu)");
-    }
-    format = mesh_format_from_content(head);
-    if (format == MeshFormat::automatic)
-      throw ParseError(label, "cannot tell the mesh format (not Medit 'MeshVersionFormatted', Gmsh '$MeshFormat' or "
-                              "VTK XML); name the file .mesh, .msh or .vtu, or give --input-format");
-  }
-  if (report) report->format = format;
-  MeshReadOptions sized = options;
-  if (!from_stdin && sized.input_bytes == 0) {
-    std::error_code ignored;  // no size: no fraction to show
-    const auto bytes = std::filesystem::file_size(path, ignored);
-    if (!ignored) sized.input_bytes = bytes;
-  }
-  switch (format) {
-    case MeshFormat::medit: return read_medit(*in, label, sized);
-    case MeshFormat::gmsh: return read_gmsh(*in, label, sized, report);
-    case MeshFormat::vtu: return read_vtu(read_all(*in), label, options, report);
-    case MeshFormat::automatic: break;
-  }
-  throw Error(label, "internal error: no mesh format");
 }
 
 }  // namespace geotet

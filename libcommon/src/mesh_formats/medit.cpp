@@ -1,4 +1,4 @@
-#include "geotet/tet_mesh.hpp"
+#include "geotet/medit.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -11,16 +11,9 @@
 
 #include "geotet/error.hpp"
 #include "geotet/text_reader.hpp"
-#include "buffered_writer.hpp"
+#include "../buffered_writer.hpp"
 
 namespace geotet {
-
-double signed_volume(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
-  const double ax = p1[0] - p0[0], ay = p1[1] - p0[1], az = p1[2] - p0[2];
-  const double bx = p2[0] - p0[0], by = p2[1] - p0[1], bz = p2[2] - p0[2];
-  const double cx = p3[0] - p0[0], cy = p3[1] - p0[1], cz = p3[2] - p0[2];
-  return (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx)) / 6.0;
-}
 
 namespace {
 
