@@ -23,7 +23,7 @@ _geotet_files() {  # files whose names end in one of $1 ("mesh|msh"), and folder
 _geotet() {
   local cur=${COMP_WORDS[COMP_CWORD]} prev=${COMP_WORDS[COMP_CWORD - 1]}
   local tool=${COMP_WORDS[0]##*/} help models='gtc|ts|ml|off|obj|stl|ply|vtp|vtk'
-  local meshes='mesh|msh|vtu|vtk'
+  local meshes='mesh|msh|vtu'
   help=$(_geotet_help "$tool")
   COMPREPLY=()
   if [[ $prev == -* ]]; then
@@ -46,7 +46,11 @@ _geotet() {
             geo-quality | geo-validate) _geotet_files 'txt|json' ;;
             *) _geotet_files gtc ;;
           esac ;;
-        --input-format) mapfile -t COMPREPLY < <(compgen -W "auto ${models//|/ }" -- "$cur") ;;
+        --input-format)
+          case $tool in
+            mesh2vtu | mesh2flac3d | geo-quality) mapfile -t COMPREPLY < <(compgen -W "auto mesh msh vtu" -- "$cur") ;;
+            *) mapfile -t COMPREPLY < <(compgen -W "auto ${models//|/ }" -- "$cur") ;;
+          esac ;;
         --seeds) _geotet_files 'seeds|txt' ;;
         --against | --box-surface) _geotet_files "$models" ;;
         --surfaces) _geotet_files vtp ;;

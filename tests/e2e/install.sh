@@ -45,6 +45,8 @@ complete_line geo-mesh -o ''
 complete_line geo-quality --format ''
 complete_line mesh2vtu ''
 complete_line geo-validate ''
+complete_line geo-quality --input-format ''
+complete_line geo-validate --input-format o
 SCRIPT
 run 0 env PATH="$PREFIX/bin:$PATH" bash complete.sh "$PREFIX/share/bash-completion/completions/geo-mesh"
 expect_in out "geo-mesh --cell: --cell-size"
@@ -52,6 +54,8 @@ expect_in out "geo-mesh -o : a.mesh"
 expect_in out "geo-quality --format : text json"
 expect_in out "mesh2vtu : a.mesh c.vtu"
 expect_in out "geo-validate : b.gtc"
+expect_in out "geo-quality --input-format : auto mesh msh vtu"
+expect_in out "geo-validate --input-format o: off obj"
 
 # The Debian package: its files and the dependencies dpkg-shlibdeps found.
 command -v dpkg-shlibdeps >/dev/null || fail "dpkg-shlibdeps is missing (scripts/install-deps.sh installs dpkg-dev)"

@@ -8,9 +8,9 @@
 #include <iostream>
 
 #include "geotet/atomic_output.hpp"
+#include "geotet/cli_io.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/quality.hpp"
-#include "geotet/medit.hpp"
 #include "geotet/tool.hpp"
 
 namespace {
@@ -31,9 +31,9 @@ struct Stopwatch {
 }  // namespace
 
 int main(int argc, char** argv) {
-  geotet::Tool tool("geo-quality", "Report the element quality of a tetrahedral mesh (Medit .mesh), check it against "
+  geotet::Tool tool("geo-quality", "Report the element quality of a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu), check it against "
                                    "gates and against the model it came from.");
-  std::string input = "-";
+  geotet::MeshInputOptions input;
   std::string output = "-";
   std::string format = "text";
   std::string plot;
@@ -41,9 +41,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> requires_;
   geotet::QualityOptions options;
   geotet::FidelityOptions fidelity;
-  std::size_t max_elements = geotet::MeshReadOptions{}.max_elements;
   auto& app = tool.app();
-  app.add_option("MESH", input, "Medit .mesh to check ('-' or none: standard input)");
+  input.add_to(app);
   app.add_option("-o,--output", output, "Write the report to this file instead of standard output")->default_val("-");
   app.add_option("--format", format, "Report format: text or json")
       ->check(CLI::IsMember({"text", "json"}))
@@ -67,9 +66,6 @@ int main(int argc, char** argv) {
                  "With --against: largest distance of a point of a surface triangle (vertex, centroid, edge midpoint) "
                  "to its own surface of the model, relative to the diagonal (default: reported, no limit)")
       ->check(geotet::cli::number_in(0, HUGE_VAL));
-  app.add_option("--max-elements", max_elements, "Refuse meshes with more vertices or elements than this")
-      ->check(geotet::cli::count_at_least(1))
-      ->default_val(max_elements);
   return tool.run(argc, argv, [&] {
     const std::vector<geotet::Requirement> requirements = geotet::parse_requirements(requires_);
     for (const geotet::Requirement& r : requirements)
@@ -77,17 +73,11 @@ int main(int argc, char** argv) {
                                    options.percentiles.end())
         options.percentiles.push_back(r.percentile);
     Stopwatch clock;
-    geotet::MeshReadOptions read_options;
-    read_options.max_elements = max_elements;
-    read_options.progress = tool.progress();
-    options.progress = read_options.progress;
-    const geotet::TetMesh mesh = geotet::read_medit_file(input, read_options);
-    const std::string label = input == "-" ? "<stdin>" : input;
-    tool.detail("read " + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.triangles.size()) +
-                " triangles, " + std::to_string(mesh.tetrahedra.size()) + " tetrahedra in " +
-                clock.elapsed());
+    options.progress = tool.progress();
+    const geotet::TetMesh mesh = input.read(tool);
+    tool.detail("mesh read in " + clock.elapsed());
     clock = Stopwatch();
-    geotet::QualityReport report = geotet::compute_quality(mesh, options, label);
+    geotet::QualityReport report = geotet::compute_quality(mesh, options, input.label());
     tool.detail("metrics and summaries in " + clock.elapsed());
     if (!against.empty()) {
       clock = Stopwatch();

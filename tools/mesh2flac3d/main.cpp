@@ -1,19 +1,16 @@
 // mesh2flac3d: a tetrahedral mesh (Medit, Gmsh, VTK) as a FLAC3D grid.
 #include "geotet/atomic_output.hpp"
+#include "geotet/cli_io.hpp"
 #include "geotet/flac3d.hpp"
-#include "geotet/mesh_io.hpp"
 #include "geotet/tool.hpp"
 
 int main(int argc, char** argv) {
   geotet::Tool tool("mesh2flac3d", "Convert a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu) to a FLAC3D grid (.f3grid).");
-  std::string input = "-";
+  geotet::MeshInputOptions input;
   std::string output = "-";
-  std::string format = "auto";
-  geotet::MeshReadOptions read_options;
   geotet::Flac3dOptions options;
-  tool.app().add_option("MESH", input, "Input mesh ('-' or none: standard input)");
+  input.add_to(tool.app());
   tool.app().add_option("-o,--output", output, "Output grid (.f3grid; '-' or none: standard output)");
-  tool.app().add_option("--input-format", format, "Format of the input: auto, mesh, msh, vtu")->default_val("auto");
   tool.app().add_option("--slot", options.slot, "Slot of the zone groups and of the surfaces' face groups")->default_val("Default");
   tool.app()
       .add_option("--break-angle", options.break_angle_deg,
@@ -21,19 +18,10 @@ int main(int argc, char** argv) {
       ->default_val(45.0)
       ->check(geotet::cli::number_in(0, 180));
   tool.app().add_flag("--legacy", options.legacy, "Write the FLAC3D 5 .flac3d format (zones and zone groups; no faces)");
-  tool.app()
-      .add_option("--max-elements", read_options.max_elements, "Refuse inputs that declare more vertices or elements")
-      ->check(geotet::cli::count_at_least(1))
-      ->default_val(read_options.max_elements);
   return tool.run(argc, argv, [&] {
-    geotet::MeshReadReport report;
-    read_options.progress = tool.progress();
-    options.progress = read_options.progress;
-    const geotet::TetMesh mesh = geotet::read_any_mesh(input, geotet::mesh_format_from_name(format), read_options, &report);
-    for (const std::string& w : report.warnings) tool.warning(w);
-    tool.detail("read " + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.tetrahedra.size()) +
-                " tetrahedra, " + std::to_string(mesh.triangles.size()) + " triangles (" + geotet::to_string(report.format) + ")");
-    options.source = input == "-" ? "<stdin>" : input;
+    const geotet::TetMesh mesh = input.read(tool);
+    options.progress = tool.progress();
+    options.source = input.label();
     geotet::AtomicOutput out(output);
     const geotet::Flac3dSummary summary = geotet::write_flac3d(out.stream(), mesh, options);
     out.commit();

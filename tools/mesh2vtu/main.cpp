@@ -1,6 +1,6 @@
 // mesh2vtu: a tetrahedral mesh (Medit, Gmsh, VTK) as a VTK XML unstructured grid.
 #include "geotet/atomic_output.hpp"
-#include "geotet/mesh_io.hpp"
+#include "geotet/cli_io.hpp"
 #include "geotet/quality.hpp"
 #include "geotet/tool.hpp"
 #include "geotet/vtu.hpp"
@@ -26,17 +26,14 @@ bool is_stdout_name(const std::string& name) { return name == "-"; }
 
 int main(int argc, char** argv) {
   geotet::Tool tool("mesh2vtu", "Convert a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu) to a VTK XML unstructured grid (.vtu).");
-  std::string input = "-";
+  geotet::MeshInputOptions input;
   std::string output;
   std::string surfaces;
-  std::string format = "auto";
   bool quality = false;
   bool no_names = false;
   double break_angle = 45.0;
-  geotet::MeshReadOptions read_options;
-  tool.app().add_option("MESH", input, "Input mesh ('-' or none: standard input)");
+  input.add_to(tool.app());
   tool.app().add_option("-o,--output", output, "Output grid (.vtu; a file, not standard output)")->required();
-  tool.app().add_option("--input-format", format, "Format of the input: auto, mesh, msh, vtu")->default_val("auto");
   tool.app().add_option("--surfaces", surfaces, "Also write the boundary and interface triangles to this .vtp file");
   tool.app().add_flag("--quality", quality, "Add geo-quality's per-tetrahedron metrics as cell arrays");
   tool.app().add_flag("--no-names", no_names,
@@ -45,24 +42,15 @@ int main(int argc, char** argv) {
       .add_option("--break-angle", break_angle, "Degrees: for --surfaces of a mesh without triangles, where skin sides break")
       ->default_val(45.0)
       ->check(geotet::cli::number_in(0, 180));
-  tool.app()
-      .add_option("--max-elements", read_options.max_elements, "Refuse inputs that declare more vertices or elements")
-      ->check(geotet::cli::count_at_least(1))
-      ->default_val(read_options.max_elements);
   return tool.run(argc, argv, [&] {
     if (is_stdout_name(output) || is_stdout_name(surfaces))
       throw geotet::Error(is_stdout_name(output) ? "-o" : "--surfaces",
                           "VTK writes files: give a file name, not '-' (standard output)");
-    geotet::MeshReadReport report;
-    read_options.progress = tool.progress();
-    const geotet::TetMesh mesh = geotet::read_any_mesh(input, geotet::mesh_format_from_name(format), read_options, &report);
-    for (const std::string& w : report.warnings) tool.warning(w);
-    tool.detail("read " + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.tetrahedra.size()) +
-                " tetrahedra, " + std::to_string(mesh.triangles.size()) + " triangles (" + geotet::to_string(report.format) + ")");
-    if (mesh.tetrahedra.empty()) throw geotet::RejectedError(input, "the mesh has no tetrahedra");
+    const geotet::TetMesh mesh = input.read(tool);
+    if (mesh.tetrahedra.empty()) throw geotet::RejectedError(input.input, "the mesh has no tetrahedra");
     geotet::VtuWriteOptions options;
     options.names = !no_names;
-    options.progress = read_options.progress;
+    options.progress = tool.progress();
     if (quality) options.cell_arrays = quality_arrays(mesh);
     geotet::AtomicOutput out(output, true);
     std::unique_ptr<geotet::AtomicOutput> surface_out;
