@@ -13,6 +13,8 @@ add_library(geotet_common STATIC
   src/model_io.cpp
   src/atomic_output.cpp
   src/tool.cpp
+  src/text_format.cpp
+  src/json_writer.cpp
   src/cli_io.cpp
   src/mesh_topology.cpp
   src/quality.cpp

@@ -1,7 +1,8 @@
 #include "geotet/geometry.hpp"
 
 #include <algorithm>
-#include <sstream>
+
+#include "text_format.hpp"
 
 namespace geotet {
 
@@ -13,10 +14,7 @@ double signed_volume(const Point& p0, const Point& p1, const Point& p2, const Po
 }
 
 std::string format_point(const Point& p) {
-  std::ostringstream out;
-  out.precision(10);
-  out << '(' << p[0] << ", " << p[1] << ", " << p[2] << ')';
-  return out.str();
+  return "(" + text_format::format_coordinates(p, 10, text_format::NonFinite::c_style, ", ") + ")";
 }
 
 ClosestPoint closest_point_on_triangle(const Point& p, const Point& a, const Point& b, const Point& c) {

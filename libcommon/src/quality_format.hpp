@@ -3,13 +3,13 @@
 // quality_svg.cpp). Private to the library.
 #pragma once
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 
 #include "geotet/quality.hpp"
+#include "text_format.hpp"
 
 namespace geotet::quality_format {
 
@@ -28,19 +28,12 @@ inline std::size_t count_of(const GroupQuality& g, Count c) {
 
 // "%.6g", with "-" for NaN and "inf" for infinities.
 inline std::string num(double v, int digits = 6) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  return text_format::format_number(v, digits, text_format::NonFinite::dash);
 }
 
 // The shortest text that reads back as the same double (for numbers the user wrote).
 inline std::string shortest(double v) {
-  if (!std::isfinite(v)) return num(v);
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  return text_format::format_number(v, text_format::kShortest, text_format::NonFinite::dash);
 }
 
 inline std::string percent(double share) {

@@ -9,6 +9,7 @@
 #include "geotet/geometry.hpp"
 #include "geotet/quality.hpp"
 #include "geotet/text_reader.hpp"
+#include "json_writer.hpp"
 #include "quality_format.hpp"
 
 namespace geotet {
@@ -142,113 +143,17 @@ void write_quality_text(std::ostream& out, const QualityReport& r) {
 
 namespace {
 
-// A small streaming JSON writer: objects and arrays nest, numbers keep the
-// shortest representation that reads back exactly, non-finite numbers are null.
-class JsonWriter {
- public:
-  explicit JsonWriter(std::ostream& out) : out_(out) {}
-
-  void begin_object() { open('{', false); }
-  void end_object() { close('}'); }
-  void begin_array(bool one_line = false) { open('[', one_line); }
-  void end_array() { close(']'); }
-  void key(std::string_view k) {
-    item();
-    string(k);
-    out_ << ": ";
-    after_key_ = true;
-  }
-  void value(double v) {
-    item();
-    out_ << (std::isfinite(v) ? shortest(v) : std::string("null"));
-  }
-  void value(std::size_t v) {
-    item();
-    out_ << v;
-  }
-  void value(int v) {
-    item();
-    out_ << v;
-  }
-  void value(bool v) {
-    item();
-    out_ << (v ? "true" : "false");
-  }
-  void value(std::string_view s) {
-    item();
-    string(s);
-  }
-  void value(const char* s) { value(std::string_view(s)); }
-  void null() {
-    item();
-    out_ << "null";
-  }
-  template <typename T>
-  void field(std::string_view k, const T& v) {
-    key(k);
-    value(v);
-  }
-  // A name, or null when there is none.
-  void name_field(std::string_view k, const std::string& name) {
-    key(k);
-    if (name.empty()) null();
-    else value(name);
-  }
-
- private:
-  struct Level {
-    bool has_items = false;
-    bool one_line = false;
-  };
-  void open(char c, bool one_line) {
-    item();
-    out_ << c;
-    stack_.push_back({false, one_line || (!stack_.empty() && stack_.back().one_line)});
-  }
-  void close(char c) {
-    const Level l = stack_.back();
-    stack_.pop_back();
-    if (l.has_items && !l.one_line) newline();
-    out_ << c;
-    if (stack_.empty()) out_ << '\n';
-  }
-  void item() {
-    if (after_key_) {
-      after_key_ = false;
-      return;
-    }
-    if (stack_.empty()) return;
-    Level& l = stack_.back();
-    if (l.has_items) out_ << (l.one_line ? ", " : ",");
-    l.has_items = true;
-    if (!l.one_line) newline();
-  }
-  void newline() { out_ << '\n' << std::string(2 * stack_.size(), ' '); }
-  void string(std::string_view s) {
-    out_ << '"';
-    for (char ch : s) {
-      const auto u = static_cast<unsigned char>(ch);
-      if (ch == '"' || ch == '\\') out_ << '\\' << ch;
-      else if (ch == '\n') out_ << "\\n";
-      else if (ch == '\t') out_ << "\\t";
-      else if (u < 0x20) {
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "\\u%04x", u);
-        out_ << buf;
-      } else out_ << ch;
-    }
-    out_ << '"';
-  }
-
-  std::ostream& out_;
-  std::vector<Level> stack_;
-  bool after_key_ = false;
-};
+// A name, or null when there is none.
+void name_field(JsonWriter& j, std::string_view key, const std::string& name) {
+  j.key(key);
+  if (name.empty()) j.null();
+  else j.value(name);
+}
 
 void write_group_json(JsonWriter& j, const GroupQuality& g) {
   j.begin_object();
   if (!g.whole_mesh) j.field("id", g.id);
-  j.name_field("name", g.name);
+  name_field(j, "name", g.name);
   j.field("tetrahedra", g.tetrahedra);
   j.field("negative_volumes", g.negative_volumes);
   j.field("zero_volumes", g.zero_volumes);
@@ -280,7 +185,7 @@ void write_group_json(JsonWriter& j, const GroupQuality& g) {
     j.field("below", s.histogram.below);
     j.field("above", s.histogram.above);
     j.key("counts");
-    j.begin_array(true);
+    j.begin_array(JsonWriter::Layout::one_line);
     for (std::size_t c : s.histogram.counts) j.value(c);
     j.end_array();
     j.end_object();
@@ -304,7 +209,7 @@ void write_verdict(JsonWriter& j, const std::vector<std::string>& failures) {
 }  // namespace
 
 void write_quality_json(std::ostream& out, const QualityReport& r) {
-  JsonWriter j(out);
+  JsonWriter j(out, text_format::kShortest);
   j.begin_object();
   j.field("tool", "geo-quality");
   j.field("version", GEOTET_VERSION);
@@ -380,7 +285,7 @@ void write_quality_json(std::ostream& out, const QualityReport& r) {
     for (const StratumFidelity& s : f.strata) {
       j.begin_object();
       j.field("id", s.id);
-      j.name_field("name", s.name);
+      name_field(j, "name", s.name);
       j.field("mesh_volume", s.mesh_volume);
       j.field("model_volume", s.model_volume);
       j.field("relative_error", s.relative_error);
@@ -396,7 +301,7 @@ void write_quality_json(std::ostream& out, const QualityReport& r) {
     for (const SurfaceFidelity& s : f.surfaces) {
       j.begin_object();
       j.field("id", s.id);
-      j.name_field("name", s.name);
+      name_field(j, "name", s.name);
       j.field("triangles", s.triangles);
       j.field("max_distance", s.max_distance);
       j.field("mean_distance", s.mean_distance);

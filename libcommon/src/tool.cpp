@@ -11,9 +11,9 @@
 #include <memory>
 #include <mutex>
 #include <new>
-#include <sstream>
 
 #include "geotet/atomic_output.hpp"
+#include "text_format.hpp"
 
 namespace geotet {
 
@@ -116,16 +116,13 @@ void check_pipe_input(const std::string& label, bool empty) {
 namespace cli {
 
 namespace {
-std::string shortest_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+// A bound as people write it ("%g").
+std::string bound_text(double v) { return text_format::format_number(v, 6, text_format::NonFinite::c_style); }
 }  // namespace
 
 CLI::Validator number_in(double lo, double hi) {
-  const std::string expected = std::isinf(hi) ? "a number of " + shortest_number(lo) + " or more"
-                                              : "a number from " + shortest_number(lo) + " to " + shortest_number(hi);
+  const std::string expected = std::isinf(hi) ? "a number of " + bound_text(lo) + " or more"
+                                              : "a number from " + bound_text(lo) + " to " + bound_text(hi);
   return CLI::Validator(
       [lo, hi, expected](std::string& text) -> std::string {
         char* end = nullptr;

@@ -19,14 +19,14 @@
 #include "geotet/atomic_output.hpp"
 #include "geotet/error.hpp"
 #include "geotet/validate.hpp"
+#include "json_writer.hpp"
 #include "report_format.hpp"
 
 namespace geotet {
 
 namespace {
 
-using report_format::json_point;
-using report_format::json_string;
+using Layout = JsonWriter::Layout;
 using report_format::num;
 using report_format::point_text;
 
@@ -119,10 +119,10 @@ std::string result_text(const CheckResult& r) {
 // JSON ----------------------------------------------------------------------
 
 
-std::string json_names(const SurfaceComplex& c, const std::vector<std::uint32_t>& surfaces) {
-  std::string text = "[";
-  for (std::size_t i = 0; i < surfaces.size(); ++i) text += (i ? ", " : "") + json_string(c.surfaces[surfaces[i]].name);
-  return text + "]";
+void json_names(JsonWriter& j, const SurfaceComplex& c, const std::vector<std::uint32_t>& surfaces) {
+  j.begin_array(Layout::one_line);
+  for (std::uint32_t s : surfaces) j.value(c.surfaces[s].name);
+  j.end_array();
 }
 
 std::string source_of(const SurfaceComplex& c, const TriangleSite& t) {
@@ -131,22 +131,39 @@ std::string source_of(const SurfaceComplex& c, const TriangleSite& t) {
   return t.line ? file + ":" + std::to_string(t.line) : file;
 }
 
-void json_problem(std::ostream& out, const SurfaceComplex& c, const Problem& p) {
-  out << "{\"surfaces\": " << json_names(c, p.surfaces) << ", \"triangles\": [";
-  for (std::size_t i = 0; i < p.triangles.size(); ++i) {
-    const TriangleSite& t = p.triangles[i];
-    out << (i ? ", " : "") << "{\"surface\": " << json_string(c.surfaces[t.surface].name) << ", \"triangle\": " << t.triangle
-        << ", \"part\": " << t.part;
+void json_problem(JsonWriter& j, const SurfaceComplex& c, const Problem& p) {
+  j.begin_object(Layout::one_line);
+  j.key("surfaces");
+  json_names(j, c, p.surfaces);
+  j.key("triangles");
+  j.begin_array(Layout::one_line);
+  for (const TriangleSite& t : p.triangles) {
+    j.begin_object(Layout::one_line);
+    j.field("surface", c.surfaces[t.surface].name);
+    j.field("triangle", t.triangle);
+    j.field("part", t.part);
     const std::string source = source_of(c, t);
-    if (!source.empty()) out << ", \"source\": " << json_string(source);
-    out << "}";
+    if (!source.empty()) j.field("source", source);
+    j.end_object();
   }
-  out << "], \"edges\": [";
-  for (std::size_t i = 0; i < p.edges.size(); ++i) out << (i ? ", " : "") << "[" << p.edges[i][0] << ", " << p.edges[i][1] << "]";
-  out << "], \"vertices\": [";
-  for (std::size_t i = 0; i < p.vertices.size(); ++i) out << (i ? ", " : "") << p.vertices[i];
-  out << "], \"at\": " << json_point(p.where) << ", \"value\": " << num(p.value, 17) << ", \"detail\": " << json_string(p.detail)
-      << "}";
+  j.end_array();
+  j.key("edges");
+  j.begin_array(Layout::one_line);
+  for (const auto& e : p.edges) {
+    j.begin_array(Layout::one_line);
+    j.value(e[0]);
+    j.value(e[1]);
+    j.end_array();
+  }
+  j.end_array();
+  j.key("vertices");
+  j.begin_array(Layout::one_line);
+  for (const auto v : p.vertices) j.value(v);
+  j.end_array();
+  j.field("at", p.where);
+  j.field("value", p.value);
+  j.field("detail", p.detail);
+  j.end_object();
 }
 
 // The problem file ------------------------------------------------------------
@@ -343,53 +360,94 @@ void write_validation_text(std::ostream& out, const SurfaceComplex& c, const Val
 
 void write_validation_json(std::ostream& out, const SurfaceComplex& c, const ValidationReport& r, bool strict,
                            std::size_t max_listed) {
-  out << "{\n  \"valid\": " << (r.passed(strict) ? "true" : "false") << ",\n  \"strict\": " << (strict ? "true" : "false")
-      << ",\n  \"errors\": " << r.count(Severity::error) << ",\n  \"warnings\": " << r.count(Severity::warning) << ",\n";
-  out << "  \"model\": {\"surfaces\": [";
-  for (std::size_t s = 0; s < c.surfaces.size(); ++s)
-    out << (s ? ", " : "") << "{\"name\": " << json_string(c.surfaces[s].name) << ", \"kind\": "
-        << json_string(to_string(c.surfaces[s].kind)) << ", \"source\": " << json_string(c.surfaces[s].source)
-        << ", \"triangles\": " << c.surfaces[s].triangle_count() << "}";
-  out << "],\n    \"triangles\": " << r.triangles << ", \"vertices\": " << r.vertices << ", \"edges\": " << r.edges
-      << ", \"box_min\": " << json_point(r.box_min) << ", \"box_max\": " << json_point(r.box_max)
-      << ", \"diagonal\": " << num(r.diagonal, 17) << ", \"median_edge\": " << num(r.median_edge, 17)
-      << ", \"short_edge\": " << num(r.short_edge, 17) << ", \"gap_tolerance\": " << num(r.gap_tolerance, 17) << "},\n";
-  out << "  \"summary\": {";
-  for (std::size_t i = 0; i < kCheckCount; ++i)
-    out << (i ? ", " : "") << json_string(to_string(r.checks[i].check)) << ": " << r.checks[i].count;
-  out << "},\n  \"checks\": [\n";
-  for (std::size_t i = 0; i < kCheckCount; ++i) {
-    const CheckResult& check = r.checks[i];
+  JsonWriter j(out, 17);
+  j.begin_object();
+  j.field("valid", r.passed(strict));
+  j.field("strict", strict);
+  j.field("errors", r.count(Severity::error));
+  j.field("warnings", r.count(Severity::warning));
+  j.key("model");
+  j.begin_object(Layout::one_line);
+  j.key("surfaces");
+  j.begin_array(Layout::one_line);
+  for (const Surface& s : c.surfaces) {
+    j.begin_object(Layout::one_line);
+    j.field("name", s.name);
+    j.field("kind", to_string(s.kind));
+    j.field("source", s.source);
+    j.field("triangles", s.triangle_count());
+    j.end_object();
+  }
+  j.end_array();
+  j.wrap();
+  j.field("triangles", r.triangles);
+  j.field("vertices", r.vertices);
+  j.field("edges", r.edges);
+  j.field("box_min", r.box_min);
+  j.field("box_max", r.box_max);
+  j.field("diagonal", r.diagonal);
+  j.field("median_edge", r.median_edge);
+  j.field("short_edge", r.short_edge);
+  j.field("gap_tolerance", r.gap_tolerance);
+  j.end_object();
+  j.key("summary");
+  j.begin_object(Layout::one_line);
+  for (const CheckResult& check : r.checks) j.field(to_string(check.check), check.count);
+  j.end_object();
+  j.key("checks");
+  j.begin_array();
+  for (const CheckResult& check : r.checks) {
     const std::size_t listed = std::min(max_listed, check.problems.size());
-    out << "    {\"name\": " << json_string(to_string(check.check)) << ", \"severity\": "
-        << json_string(to_string(severity_of(check.check))) << ", \"count\": " << check.count << ", \"listed\": " << listed
-        << ", \"problems\": [";
-    for (std::size_t k = 0; k < listed; ++k) {
-      out << (k ? ",\n      " : "\n      ");
-      json_problem(out, c, check.problems[k]);
-    }
-    out << (listed ? "\n    ]}" : "]}") << (i + 1 < kCheckCount ? ",\n" : "\n");
+    j.begin_object(Layout::one_line);
+    j.field("name", to_string(check.check));
+    j.field("severity", to_string(severity_of(check.check)));
+    j.field("count", check.count);
+    j.field("listed", listed);
+    j.key("problems");
+    j.begin_array();
+    for (std::size_t k = 0; k < listed; ++k) json_problem(j, c, check.problems[k]);
+    j.end_array();
+    j.end_object();
   }
-  out << "  ],\n  \"intersections\": [";
-  for (std::size_t i = 0; i < r.intersections.size(); ++i) {
-    const IntersectionSummary& s = r.intersections[i];
-    out << (i ? ",\n    " : "\n    ") << "{\"surfaces\": " << json_names(c, {s.a, s.b}) << ", \"pairs\": " << s.pairs
-        << ", \"crossing\": " << s.crossing << ", \"points\": " << s.points << ", \"touching\": " << s.touching << ", \"overlapping\": " << s.overlapping
-        << ", \"length\": " << num(s.length, 17) << "}";
+  j.end_array();
+  j.key("intersections");
+  j.begin_array();
+  for (const IntersectionSummary& s : r.intersections) {
+    j.begin_object(Layout::one_line);
+    j.key("surfaces");
+    json_names(j, c, {s.a, s.b});
+    j.field("pairs", s.pairs);
+    j.field("crossing", s.crossing);
+    j.field("points", s.points);
+    j.field("touching", s.touching);
+    j.field("overlapping", s.overlapping);
+    j.field("length", s.length);
+    j.end_object();
   }
-  out << (r.intersections.empty() ? "" : "\n  ") << "],\n  \"near_gaps\": [";
-  for (std::size_t i = 0; i < r.gaps.size(); ++i) {
-    const GapSummary& s = r.gaps[i];
-    out << (i ? ",\n    " : "\n    ") << "{\"surfaces\": " << json_names(c, {s.a, s.b}) << ", \"vertices\": " << s.vertices
-        << ", \"max_gap\": " << num(s.max_gap, 17) << "}";
+  j.end_array();
+  j.key("near_gaps");
+  j.begin_array();
+  for (const GapSummary& s : r.gaps) {
+    j.begin_object(Layout::one_line);
+    j.key("surfaces");
+    json_names(j, c, {s.a, s.b});
+    j.field("vertices", s.vertices);
+    j.field("max_gap", s.max_gap);
+    j.end_object();
   }
-  out << (r.gaps.empty() ? "" : "\n  ") << "],\n  \"free_borders\": [";
-  for (std::size_t i = 0; i < r.free_borders.size(); ++i) {
-    const FreeBorderSummary& s = r.free_borders[i];
-    out << (i ? ",\n    " : "\n    ") << "{\"surface\": " << json_string(c.surfaces[s.surface].name)
-        << ", \"chains\": " << s.chains << ", \"edges\": " << s.edges << ", \"length\": " << num(s.length, 17) << "}";
+  j.end_array();
+  j.key("free_borders");
+  j.begin_array();
+  for (const FreeBorderSummary& s : r.free_borders) {
+    j.begin_object(Layout::one_line);
+    j.field("surface", c.surfaces[s.surface].name);
+    j.field("chains", s.chains);
+    j.field("edges", s.edges);
+    j.field("length", s.length);
+    j.end_object();
   }
-  out << (r.free_borders.empty() ? "" : "\n  ") << "]\n}\n";
+  j.end_array();
+  j.end_object();
 }
 
 void write_problems_file(const std::string& path, const SurfaceComplex& complex, const ValidationReport& report) {

@@ -5,13 +5,13 @@
 #include <ostream>
 
 #include "geotet/conform.hpp"
+#include "../json_writer.hpp"
 #include "../report_format.hpp"
 
 namespace geotet {
 namespace {
 
-using report_format::json_point;
-using report_format::json_string;
+using Layout = JsonWriter::Layout;
 using report_format::num;
 using report_format::point_text;
 
@@ -76,40 +76,108 @@ void write_conform_text(std::ostream& out, const ConformReport& r) {
 }
 
 void write_conform_json(std::ostream& out, const ConformReport& r) {
-  out << "{\n  \"box\": {\"min\": " << json_point(r.box.min) << ", \"max\": " << json_point(r.box.max) << "},\n";
-  out << "  \"distances\": {\"extend\": " << num(r.extend, 17) << ", \"trim\": " << num(r.trim, 17)
-      << ", \"snap\": " << num(r.snap, 17) << ", \"overshoot\": " << num(r.overshoot, 17) << ", \"min_cell\": " << num(r.min_cell, 17) << "},\n";
-  out << "  \"input_precision\": " << num(r.input_precision, 17) << ",\n  \"surfaces\": [";
-  for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
-    const SurfaceChanges& s = r.surfaces[i];
-    out << (i ? ",\n" : "\n") << "    {\"name\": " << json_string(s.name) << ", \"source\": " << json_string(s.source)
-        << ", \"triangles_in\": " << s.triangles_in << ", \"triangles_out\": " << s.triangles_out
-        << ", \"area_in\": " << num(s.area_in, 17) << ", \"area_out\": " << num(s.area_out, 17)
-        << ",\n     \"clean\": {\"vertices_welded\": " << s.vertices_snapped << ", \"max_weld_distance\": "
-        << num(s.max_snap, 17) << ", \"degenerate_removed\": " << s.degenerate_removed
-        << ", \"duplicates_removed\": " << s.duplicates_removed << ", \"holes_filled\": " << s.holes_filled
-        << ", \"bubbles_removed\": " << s.bubbles_removed << ", \"bubble_area\": " << num(s.area_bubbles, 17) << ", \"bubble_where\": " << json_point(s.bubble_where) << "},\n     \"extend\": {\"border_edges\": "
-        << s.border_edges_extended << ", \"border_length\": " << num(s.border_length_extended, 17)
-        << ", \"area_added\": " << num(s.area_added, 17) << ", \"max_distance\": " << num(s.max_extension, 17)
-        << ", \"where\": " << json_point(s.extension_where) << ", \"to\": [";
-    for (std::size_t k = 0; k < s.extended_to.size(); ++k) out << (k ? ", " : "") << json_string(s.extended_to[k]);
-    out << "]},\n     \"intersect\": {\"triangles_split\": " << s.triangles_split << "}, \"clip\": {\"area\": "
-        << num(s.area_clipped, 17) << "}, \"cells\": {\"parts_removed\": " << s.cells_merged << ", \"area\": "
-        << num(s.area_merged, 17) << ", \"where\": " << json_point(s.merge_where) << "}, \"trim\": {\"pieces\": " << s.pieces_trimmed << ", \"area\": "
-        << num(s.area_trimmed, 17) << ", \"where\": " << json_point(s.trim_where) << "},\n     \"free_borders\": {\"chains\": "
-        << s.free_border_chains << ", \"length\": " << num(s.free_border_length, 17) << ", \"where\": "
-        << json_point(s.free_border_where) << "}, \"needles\": " << s.needles << ", \"removed\": "
-        << (s.removed ? "true" : "false") << "}";
+  JsonWriter j(out, 17);
+  j.begin_object();
+  j.key("box");
+  j.begin_object(Layout::one_line);
+  j.field("min", r.box.min);
+  j.field("max", r.box.max);
+  j.end_object();
+  j.key("distances");
+  j.begin_object(Layout::one_line);
+  j.field("extend", r.extend);
+  j.field("trim", r.trim);
+  j.field("snap", r.snap);
+  j.field("overshoot", r.overshoot);
+  j.field("min_cell", r.min_cell);
+  j.end_object();
+  j.field("input_precision", r.input_precision);
+  j.key("surfaces");
+  j.begin_array();
+  for (const SurfaceChanges& s : r.surfaces) {
+    j.begin_object(Layout::one_line);
+    j.field("name", s.name);
+    j.field("source", s.source);
+    j.field("triangles_in", s.triangles_in);
+    j.field("triangles_out", s.triangles_out);
+    j.field("area_in", s.area_in);
+    j.field("area_out", s.area_out);
+    j.wrap();
+    j.key("clean");
+    j.begin_object(Layout::one_line);
+    j.field("vertices_welded", s.vertices_snapped);
+    j.field("max_weld_distance", s.max_snap);
+    j.field("degenerate_removed", s.degenerate_removed);
+    j.field("duplicates_removed", s.duplicates_removed);
+    j.field("holes_filled", s.holes_filled);
+    j.field("bubbles_removed", s.bubbles_removed);
+    j.field("bubble_area", s.area_bubbles);
+    j.field("bubble_where", s.bubble_where);
+    j.end_object();
+    j.wrap();
+    j.key("extend");
+    j.begin_object(Layout::one_line);
+    j.field("border_edges", s.border_edges_extended);
+    j.field("border_length", s.border_length_extended);
+    j.field("area_added", s.area_added);
+    j.field("max_distance", s.max_extension);
+    j.field("where", s.extension_where);
+    j.key("to");
+    j.begin_array(Layout::one_line);
+    for (const std::string& name : s.extended_to) j.value(name);
+    j.end_array();
+    j.end_object();
+    j.wrap();
+    j.key("intersect");
+    j.begin_object(Layout::one_line);
+    j.field("triangles_split", s.triangles_split);
+    j.end_object();
+    j.key("clip");
+    j.begin_object(Layout::one_line);
+    j.field("area", s.area_clipped);
+    j.end_object();
+    j.key("cells");
+    j.begin_object(Layout::one_line);
+    j.field("parts_removed", s.cells_merged);
+    j.field("area", s.area_merged);
+    j.field("where", s.merge_where);
+    j.end_object();
+    j.key("trim");
+    j.begin_object(Layout::one_line);
+    j.field("pieces", s.pieces_trimmed);
+    j.field("area", s.area_trimmed);
+    j.field("where", s.trim_where);
+    j.end_object();
+    j.wrap();
+    j.key("free_borders");
+    j.begin_object(Layout::one_line);
+    j.field("chains", s.free_border_chains);
+    j.field("length", s.free_border_length);
+    j.field("where", s.free_border_where);
+    j.end_object();
+    j.field("needles", s.needles);
+    j.field("removed", s.removed);
+    j.end_object();
   }
-  out << "\n  ],\n  \"crossings\": [";
-  for (std::size_t i = 0; i < r.crossings.size(); ++i) {
-    const CrossingCurve& c = r.crossings[i];
-    out << (i ? ",\n" : "\n") << "    {\"a\": " << json_string(c.a) << ", \"b\": " << json_string(c.b)
-        << ", \"edges\": " << c.edges << ", \"length\": " << num(c.length, 17) << "}";
+  j.end_array();
+  j.key("crossings");
+  j.begin_array();
+  for (const CrossingCurve& c : r.crossings) {
+    j.begin_object(Layout::one_line);
+    j.field("a", c.a);
+    j.field("b", c.b);
+    j.field("edges", c.edges);
+    j.field("length", c.length);
+    j.end_object();
   }
-  out << "\n  ],\n  \"warnings\": [";
-  for (std::size_t i = 0; i < r.warnings.size(); ++i) out << (i ? ", " : "") << json_string(r.warnings[i]);
-  out << "],\n  \"triangles_out\": " << r.triangles_out << ",\n  \"vertices_out\": " << r.vertices_out << "\n}\n";
+  j.end_array();
+  j.key("warnings");
+  j.begin_array(Layout::one_line);
+  for (const std::string& w : r.warnings) j.value(w);
+  j.end_array();
+  j.field("triangles_out", r.triangles_out);
+  j.field("vertices_out", r.vertices_out);
+  j.end_object();
 }
 
 }  // namespace geotet

@@ -20,12 +20,12 @@
 #include <cstdlib>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <unordered_map>
 
 #include "geotet/error.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/text_reader.hpp"
+#include "../text_format.hpp"
 
 namespace geotet {
 namespace {
@@ -85,12 +85,6 @@ bool is_number(std::string_view word) {
 std::string unquote(std::string_view text) {
   if (text.size() >= 2 && text.front() == '"' && text.back() == '"') text = text.substr(1, text.size() - 2);
   return std::string(text);
-}
-
-std::string format_point(const Point& p) {
-  std::ostringstream out;
-  out << p[0] << ' ' << p[1] << ' ' << p[2];
-  return out.str();
 }
 
 class GocadParser {
@@ -479,7 +473,7 @@ class GocadParser {
                std::abs(p[2] - key[2]) <= tolerance;
       });
       if (!found)
-        fail_at(tface.line, "key vertex (" + format_point(key) + ") of TFACE " + std::to_string(tface.id) +
+        fail_at(tface.line, "key vertex (" + text_format::format_coordinates(key, 6, text_format::NonFinite::c_style, " ") + ") of TFACE " + std::to_string(tface.id) +
                                 " is not a vertex of TFACE number " + std::to_string(ordinal) + " of TSurf '" +
                                 tface.tsurf + "' (line " + std::to_string(object.line) +
                                 "); the Model3d header must list each TSurf's TFACEs in the order they appear in it");
