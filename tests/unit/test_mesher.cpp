@@ -26,6 +26,7 @@
 
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
+#include "geotet/medit.hpp"
 #include "geotet/mesher.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/quality.hpp"
@@ -122,9 +123,9 @@ struct MeshCheck {
   std::size_t far_mismatches = 0;  // of those, centroids farther than the facet distance from any surface
   std::size_t triangle_surface_mismatches = 0;
   std::size_t triangle_mismatches_at_hard_places = 0;  // of those, where the input's angles bound the mesh
-  double worst_volume_error = 0;  // relative
+  double worst_volume_error = 0;                       // relative
   std::string worst_stratum;
-  double max_distance = 0;        // of boundary vertices, relative to the diagonal
+  double max_distance = 0;  // of boundary vertices, relative to the diagonal
   double min_dihedral = 180, max_dihedral = 0;
   std::size_t below_10 = 0;
 };
@@ -231,7 +232,8 @@ void print(const std::string& label, const MeshResult& result, const MeshCheck& 
   std::cout << "[ mesh     ] " << label << ": " << result.mesh.vertices.size() << " vertices, " << c.tetrahedra
             << " tets, " << result.seconds << " s; worst volume error " << 100 * c.worst_volume_error << " % ("
             << c.worst_stratum << "); centroid in another stratum " << c.centroid_mismatches << " (all within the "
-            << "facet distance of a surface: " << (c.far_mismatches == 0 ? "yes" : "no") << "); triangles nearest another "
+            << "facet distance of a surface: " << (c.far_mismatches == 0 ? "yes" : "no")
+            << "); triangles nearest another "
             << "surface " << c.triangle_surface_mismatches << "; dihedral " << c.min_dihedral << " to "
             << c.max_dihedral << " deg, " << c.below_10 << " under 10\n";
 }
@@ -330,8 +332,8 @@ TEST(MesherSizing, RequestedDistanceTooCoarseForAThinLayerIsRefinedOrRefused) {
   const SurfaceComplex complex = read_testdata("faulted");
   const SurfaceIndex index(complex);
   MeshOptions o;
-  o.cell_size = 20;       // ten times the thin layers' thickness
-  o.facet_distance = 2;   // equal to it: the paper's failure (facts.md)
+  o.cell_size = 20;      // ten times the thin layers' thickness
+  o.facet_distance = 2;  // equal to it: the paper's failure (facts.md)
   const SizingPlan plan = plan_sizes(complex, o, measure_thickness(complex, index));
   // Both thin layers, facet size (20 > 4 x 2) and facet distance (2 > 2 / 5), each said once.
   ASSERT_EQ(plan.refined_requested.size(), 4u);
@@ -484,7 +486,8 @@ TEST(MesherGuards, PhaseTimeAndMemoryBudgetsStopWithTheirPhase) {
   o.phase_time_limits = {{"refinement", 0.05}};
   std::string m = stop_message(o);
   EXPECT_NE(m.find("stopped during refinement: it ran past its time limit of 0.05 s (--time-limit refinement=0.05)"),
-            std::string::npos) << m;
+            std::string::npos)
+      << m;
   // One byte is below what the process holds already: named as such, before meshing.
   o = quick_options(0.02);
   o.max_memory = 1;
@@ -581,7 +584,8 @@ TEST(MesherTestdata, HardCornerFinishesAndExplainsItsSlivers) {
   if (!exists(path)) GTEST_SKIP() << path << " is absent";
   const SurfaceComplex complex = read_testdata("hardcorner");
   std::vector<std::string> warnings;
-  const MeshResult result = mesh_complex(complex, MeshOptions{}, {}, [&](const std::string& m) { warnings.push_back(m); });
+  const MeshResult result =
+      mesh_complex(complex, MeshOptions{}, {}, [&](const std::string& m) { warnings.push_back(m); });
   const HardPlaces places = hard_places(complex, result.sizing);
   const MeshCheck check =
       check_mesh(complex, result.mesh, "hardcorner, defaults", largest_facet_distance(result), &places);
@@ -652,7 +656,8 @@ void add_tetrahedron(TetMesh& m, Tetrahedron t, int ref) {
 // through new vertices at `between` to vertex `last`; `boundary` gets each
 // fan face that does not contain ab (u, v, w).
 void add_fan(TetMesh& m, std::uint32_t a, std::uint32_t b, std::uint32_t first, const std::vector<Point>& between,
-             std::uint32_t last, int ref, const std::function<void(std::uint32_t, std::uint32_t, std::uint32_t)>& boundary) {
+             std::uint32_t last, int ref,
+             const std::function<void(std::uint32_t, std::uint32_t, std::uint32_t)>& boundary) {
   std::vector<std::uint32_t> arc{first};
   for (const Point& p : between) {
     m.vertices.push_back(p);
@@ -672,7 +677,7 @@ TEST(MeshImprove, DihedralAngleOfRegularFlatAndInvertedTetrahedra) {
   const Point a{1, 1, 1}, b{1, -1, -1}, c{-1, 1, -1}, d{-1, -1, 1};
   const double regular = std::acos(1.0 / 3) * 180 / M_PI;
   EXPECT_NEAR(min_dihedral_angle(b, a, c, d), regular, 1e-9);
-  EXPECT_LT(min_dihedral_angle(a, b, c, d), 0);  // inverted
+  EXPECT_LT(min_dihedral_angle(a, b, c, d), 0);              // inverted
   EXPECT_LT(min_dihedral_angle(a, b, c, 0.5 * (a + b)), 0);  // flat
   // A sliver: a square with one diagonal pair lifted by 1 percent.
   EXPECT_LT(min_dihedral_angle({0, 0, 0}, {1, 0, 0.01}, {1, 1, 0}, {0, 1, 0.01}), 3.0);
@@ -702,7 +707,8 @@ TEST(MeshImprove, KeepsStrataSurfacesAndConformity) {
   EXPECT_EQ(improved.triangles, raw.triangles);
   EXPECT_EQ(improved.edges, raw.edges);
   EXPECT_EQ(conformity_faults(improved), 0u);
-  for (const auto& [ref, volume] : volumes_by_ref(raw)) EXPECT_NEAR(volumes_by_ref(improved)[ref], volume, 1e-12) << ref;
+  for (const auto& [ref, volume] : volumes_by_ref(raw))
+    EXPECT_NEAR(volumes_by_ref(improved)[ref], volume, 1e-12) << ref;
   double worst = 180;
   for (const Tetrahedron& t : improved.tetrahedra)
     worst = std::min(worst, min_dihedral_angle(improved.vertices[t[0]], improved.vertices[t[1]],
@@ -998,13 +1004,17 @@ TEST(MesherHardPlaces, SmallCornerIsReportedWithWhereProtectionShrinks) {
   // One warning for the kind, with the place; the place itself a note.
   const std::vector<std::string>& messages = places.messages;
   ASSERT_EQ(messages.size(), 1u);
-  EXPECT_EQ(messages[0].find("hard places: 1 feature corner where curves meet under 5 degrees (1.72 degrees at (0, 0, 0) on 'spike')"), 0u)
+  EXPECT_EQ(
+      messages[0].find(
+          "hard places: 1 feature corner where curves meet under 5 degrees (1.72 degrees at (0, 0, 0) on 'spike')"),
+      0u)
       << messages[0];
   // 0.5 / (2 sin(atan(0.03) / 2)) = 16.67
   EXPECT_NE(messages[0].find("within 16.67 of the sharpest corner"), std::string::npos) << messages[0];
   EXPECT_NE(messages[0].find("floor 0.01"), std::string::npos) << messages[0];
   ASSERT_EQ(places.notes.size(), 1u);
-  EXPECT_NE(places.notes[0].find("hard place at (0, 0, 0) ('spike'): feature curves meet at 1.72 degrees; within 16.67 of the corner"),
+  EXPECT_NE(places.notes[0].find(
+                "hard place at (0, 0, 0) ('spike'): feature curves meet at 1.72 degrees; within 16.67 of the corner"),
             std::string::npos)
       << places.notes[0];
   EXPECT_NE(places.protection_summary.find("1 feature corner under 5 degrees (smallest 1.72"), std::string::npos)
@@ -1030,7 +1040,8 @@ TEST(MesherHardPlaces, ManyPlacesOfAKindAreSummarisedWorstFirst) {
   const HardPlaces places = hard_places(spikes, plan);
   ASSERT_EQ(places.messages.size(), 1u);
   const std::string& m = places.messages[0];
-  EXPECT_EQ(m.find("hard places: 4 feature corners where curves meet under 5 degrees (the worst 3: 1.00 degrees at (10, 0, 0) on 'spike1'; "
+  EXPECT_EQ(m.find("hard places: 4 feature corners where curves meet under 5 degrees (the worst 3: 1.00 degrees at "
+                   "(10, 0, 0) on 'spike1'; "
                    "2.00 degrees at (20, 0, 0) on 'spike2'; 3.00 degrees at (30, 0, 0) on 'spike3'): "),
             0u)
       << m;
@@ -1069,7 +1080,8 @@ TEST(MesherHardPlaces, CloseCurvesAreReportedWithTheSizeTheyForce) {
   plan.edge_min_size = 0.15;
   places = hard_places(strip, plan);
   ASSERT_EQ(places.messages.size(), 1u);
-  EXPECT_NE(places.messages[0].find("1 pair of feature curves closer than twice the protecting-ball floor 0.15 (0.2 apart at"),
+  EXPECT_NE(places.messages[0].find(
+                "1 pair of feature curves closer than twice the protecting-ball floor 0.15 (0.2 apart at"),
             std::string::npos)
       << places.messages[0];
   EXPECT_NE(places.messages[0].find("balls overlap"), std::string::npos) << places.messages[0];
@@ -1092,8 +1104,8 @@ TEST(MesherProtection, OurBallsMeshLikeCgals) {
     std::string model;
     std::optional<double> cell_size;
   };
-  for (const Case& c : {Case{"layercake", {}}, Case{"lens", {}}, Case{"faulted", {}}, Case{"faulted", 2.2},
-                        Case{"hardcorner", {}}}) {
+  for (const Case& c :
+       {Case{"layercake", {}}, Case{"lens", {}}, Case{"faulted", {}}, Case{"faulted", 2.2}, Case{"hardcorner", {}}}) {
     const std::string label = c.model + (c.cell_size ? ", cell size 2.2" : ", defaults");
     if (!exists(testdata(c.model + ".gtc"))) GTEST_SKIP() << c.model << " is absent";
     const SurfaceComplex complex = read_testdata(c.model);

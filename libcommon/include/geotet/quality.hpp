@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "geotet/model.hpp"
+#include "geotet/progress.hpp"
 #include "geotet/tet_mesh.hpp"
 
 namespace geotet {
@@ -39,14 +40,14 @@ constexpr int kMetricCount = 12;
 
 struct MetricInfo {
   Metric metric;
-  const char* name;    // as in --require and JSON
-  const char* title;   // for plots
+  const char* name;   // as in --require and JSON
+  const char* title;  // for plots
   bool higher_is_better;
-  double ideal;        // the regular tetrahedron's value (NaN for volume)
-  double hist_lo;      // histogram range; NaN hi = from the data (nice ceiling of p99)
+  double ideal;    // the regular tetrahedron's value (NaN for volume)
+  double hist_lo;  // histogram range; NaN hi = from the data (nice ceiling of p99)
   double hist_hi;
-  bool paper_bands;    // shares <= 0.2, >= 0.5, > 0.4
-  bool ansys_bands;    // skew bands
+  bool paper_bands;  // shares <= 0.2, >= 0.5, > 0.4
+  bool ansys_bands;  // skew bands
 };
 const MetricInfo& metric_info(Metric metric);
 const std::array<MetricInfo, kMetricCount>& all_metrics();
@@ -88,13 +89,13 @@ struct MetricSummary {
 };
 
 struct GroupQuality {
-  int id = 0;                // subdomain id (Medit tetrahedron ref); 0 for the whole mesh
-  std::string name;          // subdomain name, empty when the mesh carries none
+  int id = 0;        // subdomain id (Medit tetrahedron ref); 0 for the whole mesh
+  std::string name;  // subdomain name, empty when the mesh carries none
   bool whole_mesh = false;
   std::size_t tetrahedra = 0;
   std::size_t negative_volumes = 0;  // exact orientation test
   std::size_t zero_volumes = 0;
-  double volume = 0;                 // sum of signed volumes
+  double volume = 0;  // sum of signed volumes
   std::array<MetricSummary, kMetricCount> metrics;
   const MetricSummary& operator[](Metric m) const { return metrics[static_cast<int>(m)]; }
   std::string label() const;  // "whole mesh", "subdomain 2 'sandstone'"
@@ -113,9 +114,9 @@ struct StratumFidelity {
   std::string name;
   double mesh_volume = 0;
   double model_volume = 0;
-  double relative_error = 0;        // |mesh - model| / |model|; infinite when the model has none
-  std::size_t surface_vertices = 0; // vertices of mesh triangles used by its tetrahedra
-  double max_distance = 0;          // relative to the model's bounding-box diagonal
+  double relative_error = 0;         // |mesh - model| / |model|; infinite when the model has none
+  std::size_t surface_vertices = 0;  // vertices of mesh triangles used by its tetrahedra
+  double max_distance = 0;           // relative to the model's bounding-box diagonal
   double mean_distance = 0;
   std::vector<std::string> failures;
 };
@@ -124,8 +125,8 @@ struct StratumFidelity {
 // (not any surface: a triangle across an unresolved wedge has its vertices
 // on two surfaces, and its centroid and edge midpoints on neither).
 struct SurfaceFidelity {
-  int id = 0;            // the mesh's surface id (triangle ref)
-  std::string name;      // the model surface it was measured against
+  int id = 0;        // the mesh's surface id (triangle ref)
+  std::string name;  // the model surface it was measured against
   std::size_t triangles = 0;
   double max_distance = 0;   // over vertices, centroids and edge midpoints, relative to the diagonal
   double mean_distance = 0;  // of the centroids
@@ -147,15 +148,15 @@ struct FidelityOptions {
 };
 
 struct FidelityReport {
-  std::string model;                // its label, for messages
+  std::string model;  // its label, for messages
   FidelityOptions options;
-  double diagonal = 0;              // of the model's bounding box
-  std::size_t surface_vertices = 0; // 0 when the mesh has no triangles (distances not measured)
-  double max_distance = 0;          // relative, over all surface vertices
+  double diagonal = 0;               // of the model's bounding box
+  std::size_t surface_vertices = 0;  // 0 when the mesh has no triangles (distances not measured)
+  double max_distance = 0;           // relative, over all surface vertices
   double mean_distance = 0;
-  std::vector<StratumFidelity> strata;  // by id
+  std::vector<StratumFidelity> strata;    // by id
   std::vector<SurfaceFidelity> surfaces;  // by mesh surface id
-  std::vector<std::string> notes;       // things not measured, and why
+  std::vector<std::string> notes;         // things not measured, and why
   bool ok() const;
 };
 
@@ -189,7 +190,7 @@ struct Requirement {
   double percentile = -1;
   CompareOp op = CompareOp::ge;
   double number = 0;
-  std::string subject() const;  // "sandstone:min_dihedral.min"
+  std::string subject() const;    // "sandstone:min_dihedral.min"
   std::string stat_text() const;  // "min", "p10"
 };
 
@@ -221,8 +222,8 @@ struct MeshStructure {
 struct QualityOptions {
   int bins = 20;
   std::vector<double> percentiles;  // further percentiles to compute (0 to 100), such as a requirement's p10
-  std::size_t listed_bad = 10;  // how many negative/zero tetrahedra to name
-  ProgressCallback progress;    // "metrics", by tetrahedra measured
+  std::size_t listed_bad = 10;      // how many negative/zero tetrahedra to name
+  ProgressCallback progress;        // "metrics", by tetrahedra measured
 };
 
 struct QualityReport {
@@ -234,13 +235,14 @@ struct QualityReport {
   MeshStructure structure;
   std::optional<FidelityReport> fidelity;
   std::vector<RequirementResult> requirements;
-  std::vector<std::string> failures;     // "where: what"; the mesh fails when not empty
+  std::vector<std::string> failures;  // "where: what"; the mesh fails when not empty
 
   // A subdomain's summary, by name or by id; nullptr when there is none.
   const GroupQuality* find_group(const std::string& subdomain) const;
 };
 
-QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options = {}, const std::string& label = "mesh");
+QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options = {},
+                              const std::string& label = "mesh");
 
 // Throws Error (exit 2) for a subdomain the mesh does not have.
 std::vector<RequirementResult> evaluate(const std::vector<Requirement>& requirements, const QualityReport& report);

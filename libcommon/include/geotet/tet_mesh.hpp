@@ -31,7 +31,3 @@ struct TetMesh {
 };
 
 }  // namespace geotet
-
-// Transitional: tests/unit/test_mesher.cpp (the mesher's owner's file) reaches
-// write_medit through this header. Drop this line once it includes medit.hpp.
-#include "geotet/medit.hpp"
