@@ -15,6 +15,7 @@ packages=(
   time                  # /usr/bin/time -v: peak memory in bench/*.sh
   librsvg2-bin          # rsvg-convert: the README picture, PNG from scripts/render_mesh.py's SVG
   clang libclang-rt-14-dev  # libFuzzer harnesses of the readers (scripts/fuzz.sh)
+  clang-format          # the style the tree follows (.clang-format; CTest style.clang_format)
   dpkg-dev file man-db  # cpack -G DEB's dependency list (dpkg-shlibdeps, file), man -l in e2e.install
   snakemake             # examples/ensemble, the workflow over many models (e2e.ensemble)
 )

@@ -21,6 +21,12 @@ foreach(tool ${GEOTET_TOOLS})
   set_tests_properties(man.${tool} PROPERTIES LABELS man)
 endforeach()
 add_subdirectory(soak)
+# The tree follows .clang-format.
+add_test(NAME style.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(style.clang_format PROPERTIES LABELS style SKIP_RETURN_CODE 77)
+# docs/RELIABILITY.md's table of malformed inputs is the folder's.
+add_test(NAME docs.regression_table COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/regression_table.py --check)
+set_tests_properties(docs.regression_table PROPERTIES LABELS docs)
 target_compile_definitions(geotet_unit_tests PRIVATE GEOTET_MAKE_TESTDATA="$<TARGET_FILE:geotet-make-testdata>")
 add_dependencies(geotet_unit_tests geotet-make-testdata)
 target_link_libraries(geotet_unit_tests PRIVATE geotet_mesher)

@@ -116,7 +116,8 @@ AtomicOutput::AtomicOutput(std::string target, bool binary) : target_(std::move(
     const SignalsHeld held;
     const int fd = ::mkstemp(buffer.data());
     if (fd < 0)
-      throw Error(target_, std::string("cannot create a file in ") + directory_of(target_) + ": " + std::strerror(errno));
+      throw Error(target_,
+                  std::string("cannot create a file in ") + directory_of(target_) + ": " + std::strerror(errno));
     ::close(fd);
     temp_path_ = buffer.data();
     slot_ = claim_slot(temp_path_);

@@ -47,7 +47,8 @@ TetMesh MeshInputOptions::read(const Tool& tool) const {
   TetMesh mesh = read_any_mesh(input, mesh_format_from_name(format), options, &report);
   for (const std::string& w : report.warnings) tool.warning(w);
   tool.detail("read " + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.tetrahedra.size()) +
-              " tetrahedra, " + std::to_string(mesh.triangles.size()) + " triangles (" + to_string(report.format) + ")");
+              " tetrahedra, " + std::to_string(mesh.triangles.size()) + " triangles (" + to_string(report.format) +
+              ")");
   return mesh;
 }
 

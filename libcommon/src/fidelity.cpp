@@ -125,11 +125,13 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
   for (std::size_t v = 0; v < model.vertices.size(); ++v) centred[v] = model.vertices[v] - o;
   std::vector<Triangle> triangles;
   for (const Surface& surface : model.surfaces)
-    for (const Part& part : surface.parts) triangles.insert(triangles.end(), part.triangles.begin(), part.triangles.end());
+    for (const Part& part : surface.parts)
+      triangles.insert(triangles.end(), part.triangles.begin(), part.triangles.end());
   const TriangleSearch search(centred, triangles);  // leaves degenerate triangles out
   std::vector<double> dist(mesh.vertices.size(), kNaN);
   if (mesh.triangles.empty()) {
-    report.notes.push_back("the mesh has no triangles, so the distance of its boundary and interface to the model was not measured");
+    report.notes.push_back(
+        "the mesh has no triangles, so the distance of its boundary and interface to the model was not measured");
   } else if (search.empty()) {
     report.notes.push_back("the model has no non-degenerate triangles; distances were not measured");
   } else {
@@ -197,8 +199,10 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
                            " for it: the model's FRONT/BACK sides are inconsistent");
     if (!(s.relative_error <= options.max_volume_error)) {
       std::string why;
-      if (s.mesh_volume == 0 && n > 0) why = " (the stratum is missing from the mesh)";
-      else if (s.model_volume == 0) why = " (the model has no such stratum)";
+      if (s.mesh_volume == 0 && n > 0)
+        why = " (the stratum is missing from the mesh)";
+      else if (s.model_volume == 0)
+        why = " (the model has no such stratum)";
       s.failures.push_back("mesh volume " + num(s.mesh_volume, 10) + " against " + num(s.model_volume, 10) +
                            " enclosed by the model's surfaces, relative error " + num(s.relative_error, 4) +
                            " exceeds --max-volume-error " + shortest(options.max_volume_error) + why);
@@ -206,10 +210,10 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
     if (s.max_distance > options.max_distance)
       s.failures.push_back("boundary and interface vertices are up to " + num(s.max_distance, 4) +
                            " of the bounding-box diagonal (" + num(report.diagonal) +
-                           ") away from the model's surfaces, more than --max-distance " + shortest(options.max_distance));
+                           ") away from the model's surfaces, more than --max-distance " +
+                           shortest(options.max_distance));
   }
   return report;
 }
-
 
 }  // namespace geotet

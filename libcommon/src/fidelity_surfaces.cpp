@@ -59,7 +59,8 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
       continue;
     }
     std::vector<Triangle> own;
-    for (const Part& part : model.surfaces[surface].parts) own.insert(own.end(), part.triangles.begin(), part.triangles.end());
+    for (const Part& part : model.surfaces[surface].parts)
+      own.insert(own.end(), part.triangles.begin(), part.triangles.end());
     const TriangleSearch search(centred, own);  // leaves degenerate triangles out
     if (search.empty()) continue;
     // Each triangle's worst point and its centroid's distance, in its own slot: the same sums on any thread count.

@@ -87,8 +87,10 @@ void JsonWriter::item() {
     newline(lines_open());
   } else if (!first) {
     out_ << ',';
-    if (wrap_) newline(lines_open() + 1);
-    else out_ << ' ';
+    if (wrap_)
+      newline(lines_open() + 1);
+    else
+      out_ << ' ';
   }
   wrap_ = false;
 }

@@ -1,6 +1,5 @@
 #include "geotet/label.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -109,7 +108,8 @@ class Labeller {
       if (cell == outside_cell) continue;
       if (!(volume > 0))
         throw RejectedError("", "a cell near " + format_point(point_inside(sides, cell)) + " encloses volume " +
-                                    std::to_string(volume) + " <= 0: the surfaces are not a valid complex; run geo-validate");
+                                    std::to_string(volume) +
+                                    " <= 0: the surfaces are not a valid complex; run geo-validate");
     }
 
     write_pairs(sides, id_of_cell);
@@ -150,7 +150,9 @@ class Labeller {
       const auto p = to_cgal(V_[first->lo]), q = to_cgal(V_[first->hi]);
       std::vector<const EdgeUse*> order;
       for (auto it = first; it != last; ++it) order.push_back(it);
-      auto apex = [&](const EdgeUse* u) { return to_cgal(V_[third_vertex(flat_.triangles[u->triangle], u->lo, u->hi)]); };
+      auto apex = [&](const EdgeUse* u) {
+        return to_cgal(V_[third_vertex(flat_.triangles[u->triangle], u->lo, u->hi)]);
+      };
       const auto r0 = apex(order[0]);
       // Angle around the axis p->q, counter-clockwise, from the first triangle:
       // half 0 at angle 0, 1 in (0, pi), 2 at pi, 3 in (pi, 2 pi).
@@ -162,7 +164,8 @@ class Labeller {
         if (o == CGAL::NEGATIVE) return 3;
         const auto c = CGAL::coplanar_orientation(p, q, r0, r);
         if (c == CGAL::COLLINEAR)
-          throw RejectedError("", describe(u->triangle) + " is degenerate (its vertices are collinear); run geo-validate");
+          throw RejectedError("",
+                              describe(u->triangle) + " is degenerate (its vertices are collinear); run geo-validate");
         return c == CGAL::POSITIVE ? 0 : 2;
       };
       std::vector<int> halves(k);
@@ -181,8 +184,8 @@ class Labeller {
       });
       for (std::size_t i = 0; i + 1 < k; ++i) {
         const std::size_t a = idx[i], b = idx[i + 1];
-        if (halves[a] == halves[b] &&
-            (halves[a] == 0 || halves[a] == 2 || CGAL::orientation(p, q, apex(order[a]), apex(order[b])) == CGAL::COPLANAR))
+        if (halves[a] == halves[b] && (halves[a] == 0 || halves[a] == 2 ||
+                                       CGAL::orientation(p, q, apex(order[a]), apex(order[b])) == CGAL::COPLANAR))
           overlap(a, b);
       }
       for (std::size_t i = 0; i < k; ++i) {
@@ -216,8 +219,9 @@ class Labeller {
       if (side == 0) continue;
       return side > 0 ? front_side(hit->triangle) : back_side(hit->triangle);
     }
-    throw Error("", "point location near " + format_point(origin) + " failed in every direction tried (internal error; "
-                    "please report the model)");
+    throw Error("", "point location near " + format_point(origin) +
+                        " failed in every direction tried (internal error; "
+                        "please report the model)");
   }
 
   Point centroid(std::uint32_t t) const {
@@ -265,7 +269,9 @@ class Labeller {
         } catch (const Error&) {
         }
       }
-      if (!side) throw Error("", "cannot find the outside of a piece of the model near " + format_point(mid) + " (internal error)");
+      if (!side)
+        throw Error("",
+                    "cannot find the outside of a piece of the model near " + format_point(mid) + " (internal error)");
       outer[root] = *side;
     }
     if (roots.size() == 1) {
@@ -303,9 +309,9 @@ class Labeller {
     const ClosestTriangle near = search_->closest(seed.point);
     const double clearance = options_.seed_clearance * diagonal_;
     if (std::sqrt(near.squared_distance) <= clearance)
-      throw RejectedError("seed " + seed.name, "the seed " + format_point(seed.point) + " is on " + describe(near.triangle) +
-                                                   " (distance " + std::to_string(std::sqrt(near.squared_distance)) +
-                                                   "); move it inside the stratum");
+      throw RejectedError("seed " + seed.name,
+                          "the seed " + format_point(seed.point) + " is on " + describe(near.triangle) + " (distance " +
+                              std::to_string(std::sqrt(near.squared_distance)) + "); move it inside the stratum");
     std::vector<Point> toward{near.point, centroid(near.triangle)};
     auto side = side_seen_from(seed.point, toward, {});
     if (!side) return sides.find(outside_);
@@ -320,8 +326,9 @@ class Labeller {
       if (seed.name.empty()) throw Error("seed " + format_point(seed.point), "a seed needs a name: NAME=X,Y,Z");
       const std::uint32_t cell = locate(sides, seed);
       if (cell == outside_cell)
-        throw RejectedError("seed " + seed.name, "the seed " + format_point(seed.point) +
-                                                     " is outside the model (in no cell bounded by the surfaces); move it inside");
+        throw RejectedError("seed " + seed.name,
+                            "the seed " + format_point(seed.point) +
+                                " is outside the model (in no cell bounded by the surfaces); move it inside");
       auto [it, fresh] = id_of_name.emplace(seed.name, static_cast<int>(id_of_name.size()) + 1);
       if (fresh) {
         Subdomain s;
@@ -354,7 +361,8 @@ class Labeller {
     std::map<std::string, double> border_length;
     edges.for_each_edge([&](const EdgeUse* first, const EdgeUse* last) {
       if (last - first != 1 || sides.find(front_side(first->triangle)) != cell) return;
-      border_length[complex_.surfaces[flat_.refs[first->triangle].surface].name] += distance(V_[first->lo], V_[first->hi]);
+      border_length[complex_.surfaces[flat_.refs[first->triangle].surface].name] +=
+          distance(V_[first->lo], V_[first->hi]);
     });
     if (border_length.empty()) return "; no free border opens into it: look for gaps between surfaces (geo-validate)";
     std::ostringstream out;
@@ -383,8 +391,8 @@ class Labeller {
         if (!fresh && it->second != id) {
           const std::string expected = it->second == 0 ? "the outside" : "subdomain " + std::to_string(it->second);
           throw RejectedError("", "the input's regions disagree with the geometry at " + describe(t) + ": its " +
-                                      (side == front_side(t) ? "front" : "back") + " is labelled " + std::to_string(id) +
-                                      " but lies in the same cell as " + expected +
+                                      (side == front_side(t) ? "front" : "back") + " is labelled " +
+                                      std::to_string(id) + " but lies in the same cell as " + expected +
                                       "; relabel with seeds (--seed) or fix the regions");
         }
       }
@@ -392,8 +400,9 @@ class Labeller {
     (void)outside_cell;
     if (!any && options_.auto_name) return false;  // every cell is named cell_N below
     if (!any)
-      throw Error("", "no seeds given and the input carries no regions; give --seed NAME=X,Y,Z or --seeds FILE, or "
-                      "--auto-name to name every cell cell_N");
+      throw Error("",
+                  "no seeds given and the input carries no regions; give --seed NAME=X,Y,Z or --seeds FILE, or "
+                  "--auto-name to name every cell cell_N");
     subdomains = complex_.subdomains;
     return true;
   }

@@ -74,10 +74,11 @@ struct BoundaryFace {
 // vertex index out of range.
 std::vector<TetSign> tetrahedron_signs(const TetMesh& mesh, const std::string& source);
 
-std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh, const FaceTable& table, const std::vector<TetSign>& signs);
+std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh, const FaceTable& table,
+                                         const std::vector<TetSign>& signs);
 
 // Splits the boundary faces into sides; side_of[k] is the side of faces[k].
-std::vector<BoundarySide> split_skin(const TetMesh& mesh, const std::vector<BoundaryFace>& faces, double break_angle_deg,
-                                     std::vector<std::uint32_t>* side_of = nullptr);
+std::vector<BoundarySide> split_skin(const TetMesh& mesh, const std::vector<BoundaryFace>& faces,
+                                     double break_angle_deg, std::vector<std::uint32_t>* side_of = nullptr);
 
 }  // namespace geotet::mesh_faces

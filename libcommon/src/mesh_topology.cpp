@@ -60,7 +60,8 @@ FaceTable::FaceTable(const TetMesh& mesh, const std::string& source) {
     const std::size_t n = uses(i);
     if (n > 2) {
       std::string zones;
-      for (std::size_t k = 0; k < n && k < 4; ++k) zones += (k ? ", " : "") + std::to_string(entries_[i + k].code / 4 + 1);
+      for (std::size_t k = 0; k < n && k < 4; ++k)
+        zones += (k ? ", " : "") + std::to_string(entries_[i + k].code / 4 + 1);
       throw RejectedError(source + ": zones " + zones,
                           "these " + std::to_string(n) +
                               " tetrahedra share one face; a valid mesh has at most two tetrahedra on a face "
@@ -76,15 +77,16 @@ std::vector<TetSign> tetrahedron_signs(const TetMesh& mesh, const std::string& s
     const Tetrahedron& t = mesh.tetrahedra[i];
     for (std::uint32_t v : t)
       if (v >= mesh.vertices.size())
-        throw RejectedError(source + ": zone " + std::to_string(i + 1),
-                            "refers to vertex " + std::to_string(v + 1) + ", the mesh has " +
-                                std::to_string(mesh.vertices.size()));
+        throw RejectedError(
+            source + ": zone " + std::to_string(i + 1),
+            "refers to vertex " + std::to_string(v + 1) + ", the mesh has " + std::to_string(mesh.vertices.size()));
     signs[i] = tetrahedron_sign(mesh, t);
   }
   return signs;
 }
 
-std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh, const FaceTable& table, const std::vector<TetSign>& signs) {
+std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh, const FaceTable& table,
+                                         const std::vector<TetSign>& signs) {
   std::vector<BoundaryFace> faces;
   const auto& entries = table.entries();
   for (std::size_t i = 0; i < entries.size();) {
@@ -97,13 +99,14 @@ std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh, const FaceTable& t
     i += n;
   }
   std::sort(faces.begin(), faces.end(), [](const BoundaryFace& a, const BoundaryFace& b) {
-    return a.face.tetrahedron != b.face.tetrahedron ? a.face.tetrahedron < b.face.tetrahedron : a.face.face < b.face.face;
+    return a.face.tetrahedron != b.face.tetrahedron ? a.face.tetrahedron < b.face.tetrahedron
+                                                    : a.face.face < b.face.face;
   });
   return faces;
 }
 
-std::vector<BoundarySide> split_skin(const TetMesh& mesh, const std::vector<BoundaryFace>& faces, double break_angle_deg,
-                                     std::vector<std::uint32_t>* side_of) {
+std::vector<BoundarySide> split_skin(const TetMesh& mesh, const std::vector<BoundaryFace>& faces,
+                                     double break_angle_deg, std::vector<std::uint32_t>* side_of) {
   std::vector<Point> normals(faces.size());
   for (std::size_t k = 0; k < faces.size(); ++k) {
     const Triangle& t = faces[k].face.vertices;
@@ -172,7 +175,8 @@ std::vector<BoundarySide> split_skin(const TetMesh& mesh, const std::vector<Boun
   // Sides by decreasing area (stable: ties keep the order of their first face).
   std::vector<std::uint32_t> order(sides.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return sides[a].area > sides[b].area; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return sides[a].area > sides[b].area; });
   std::vector<BoundarySide> sorted;
   std::vector<std::uint32_t> new_index(sides.size());
   std::map<std::string, int> used_names;

@@ -186,7 +186,8 @@ class ComplexParser {
 
   void parse() {
     std::vector<std::string_view> words = next("the header 'GEOTET-COMPLEX 1'");
-    if (words.size() != 2 || words[0] != kMagic) reader_.fail("not a GeoTet complex: the first line must be 'GEOTET-COMPLEX 1'");
+    if (words.size() != 2 || words[0] != kMagic)
+      reader_.fail("not a GeoTet complex: the first line must be 'GEOTET-COMPLEX 1'");
     const long long version = parse_integer(reader_, words[1], "the format version");
     if (version != kVersion)
       reader_.fail("format version " + std::to_string(version) + " is not supported (this GeoTet reads version 1)");
@@ -196,7 +197,8 @@ class ComplexParser {
     const std::size_t vertex_count = count(next("VERTICES"), "VERTICES");
     std::vector<std::uint32_t> ids;
     ids.reserve(std::min<std::size_t>(vertex_count, 1u << 20));
-    for (std::size_t i = 0; i < vertex_count; ++i) ids.push_back(builder.add_vertex(parse_point(reader_, next("a vertex"), 0)));
+    for (std::size_t i = 0; i < vertex_count; ++i)
+      ids.push_back(builder.add_vertex(parse_point(reader_, next("a vertex"), 0)));
 
     const std::size_t subdomain_count = count(next("SUBDOMAINS"), "SUBDOMAINS");
     for (std::size_t i = 0; i < subdomain_count; ++i) parse_subdomain();
@@ -263,7 +265,8 @@ class ComplexParser {
 
   int side(std::string_view word) {
     const long long v = parse_integer(reader_, word, "a subdomain id");
-    if (v < -1 || v > 1'000'000) reader_.fail("subdomain id " + std::string(word) + " is out of range (-1 unknown, 0 outside)");
+    if (v < -1 || v > 1'000'000)
+      reader_.fail("subdomain id " + std::string(word) + " is out of range (-1 unknown, 0 outside)");
     return static_cast<int>(v);
   }
 
@@ -280,7 +283,9 @@ class ComplexParser {
     for (std::size_t i = 0; i < rest.size();) {
       if (rest[i] == "KIND" && i + 1 < rest.size()) {
         auto k = surface_kind_from_string(std::string(rest[i + 1]));
-        if (!k) reader_.fail("unknown surface kind " + printable(rest[i + 1]) + "; expected horizon, fault, boundary or unknown");
+        if (!k)
+          reader_.fail("unknown surface kind " + printable(rest[i + 1]) +
+                       "; expected horizon, fault, boundary or unknown");
         kind = *k;
         i += 2;
       } else if (rest[i] == "PARTS" && i + 1 < rest.size()) {
@@ -313,8 +318,8 @@ class ComplexParser {
         for (int k = 0; k < 3; ++k) {
           const long long v = parse_integer(reader_, words[k], "a vertex index");
           if (v < 0 || static_cast<std::size_t>(v) >= ids.size())
-            reader_.fail("triangle refers to vertex " + std::to_string(v) + ", the file has " + std::to_string(ids.size()) +
-                         " (indices start at 0)");
+            reader_.fail("triangle refers to vertex " + std::to_string(v) + ", the file has " +
+                         std::to_string(ids.size()) + " (indices start at 0)");
           tri[k] = ids[static_cast<std::size_t>(v)];
         }
         builder.add_triangle(tri, reader_.line_number());

@@ -1,6 +1,5 @@
 #include "geotet/orient.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -44,8 +43,10 @@ std::vector<char> coherent_flips(const SurfaceComplex& complex, std::uint32_t su
     const Part& part = s.parts[r.part];
     if (!where.empty() && r.index < part.source_lines.size() && part.source_lines[r.index] != 0)
       where += ":" + std::to_string(part.source_lines[r.index]);
-    throw RejectedError(where, "surface '" + s.name + "' cannot be oriented coherently (it is one-sided, like a "
-                               "Moebius band) near " + format_point(p) + "; fix the surface or split it in two");
+    throw RejectedError(where, "surface '" + s.name +
+                                   "' cannot be oriented coherently (it is one-sided, like a "
+                                   "Moebius band) near " +
+                                   format_point(p) + "; fix the surface or split it in two");
   }
   return std::move(winding.flip);
 }
@@ -54,8 +55,8 @@ std::vector<char> coherent_flips(const SurfaceComplex& complex, std::uint32_t su
 // -1 behind, 0 on it. Decided at the closest point: exactly with the triangle's
 // plane when the closest point is inside a triangle, by the angle-weighted
 // pseudonormal when it is on an edge or vertex.
-int side_of_piece(const SurfaceComplex& complex, const std::vector<Triangle>& oriented, const std::vector<std::uint32_t>& members,
-                  const EdgeMap& edges, const Point& q) {
+int side_of_piece(const SurfaceComplex& complex, const std::vector<Triangle>& oriented,
+                  const std::vector<std::uint32_t>& members, const EdgeMap& edges, const Point& q) {
   const auto& V = complex.vertices;
   ClosestPoint best{{0, 0, 0}, std::numeric_limits<double>::infinity(), ClosestFeature::face};
   std::uint32_t best_t = members.front();
@@ -115,7 +116,8 @@ OrientResult orient_surfaces(SurfaceComplex& complex, const OrientOptions& optio
       throw Error("--point " + p.name, "no surface is named '" + p.name + "'");
     }
   }
-  if (global_point && options.up) throw Error("", "--up and a reference point for all surfaces contradict each other; choose one");
+  if (global_point && options.up)
+    throw Error("", "--up and a reference point for all surfaces contradict each other; choose one");
 
   const auto& V = complex.vertices;
   for (std::uint32_t s = 0; s < complex.surfaces.size(); ++s) {
@@ -133,7 +135,8 @@ OrientResult orient_surfaces(SurfaceComplex& complex, const OrientOptions& optio
       if (p.name == summary.name) point = &p;
 
     std::vector<Triangle> oriented(st.triangles.size());
-    for (std::size_t t = 0; t < oriented.size(); ++t) oriented[t] = flip[t] ? flipped(st.triangles[t]) : st.triangles[t];
+    for (std::size_t t = 0; t < oriented.size(); ++t)
+      oriented[t] = flip[t] ? flipped(st.triangles[t]) : st.triangles[t];
     std::vector<std::vector<std::uint32_t>> members(piece_count);
     for (std::uint32_t t = 0; t < oriented.size(); ++t) members[piece_of[t]].push_back(t);
 
@@ -168,7 +171,8 @@ OrientResult orient_surfaces(SurfaceComplex& complex, const OrientOptions& optio
         const double len = norm(sum);
         const double limit = std::sin(1.0 * M_PI / 180.0) * len;
         if (len == 0) {
-          result.warnings.push_back("surface '" + summary.name + "': a piece has no mean normal (closed?); --up left it as it is");
+          result.warnings.push_back("surface '" + summary.name +
+                                    "': a piece has no mean normal (closed?); --up left it as it is");
         } else if (std::abs(sum[2]) >= limit) {
           flip_piece = sum[2] < 0;
           rule = "up (+z)";

@@ -203,7 +203,8 @@ TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2, const 
     const Point& nk = n[kl[0]];
     const Point& nl_ = n[kl[1]];
     // A degenerate face has no normal: its angles count as 0 (atan2(0, -0) would be 180).
-    const double angle = nl[kl[0]] > 0 && nl[kl[1]] > 0 ? std::atan2(norm(cross(nk, nl_)), -dot(nk, nl_)) * (180.0 / kPi) : 0.0;
+    const double angle =
+        nl[kl[0]] > 0 && nl[kl[1]] > 0 ? std::atan2(norm(cross(nk, nl_)), -dot(nk, nl_)) * (180.0 / kPi) : 0.0;
     dmin = std::min(dmin, angle);
     dmax = std::max(dmax, angle);
   }
@@ -341,7 +342,8 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
   report.subdomains.resize(ids.size());
   for (std::size_t g = 0; g < ids.size(); ++g) {
     report.subdomains[g].id = ids[g];
-    if (auto it = mesh.subdomain_names.find(ids[g]); it != mesh.subdomain_names.end()) report.subdomains[g].name = it->second;
+    if (auto it = mesh.subdomain_names.find(ids[g]); it != mesh.subdomain_names.end())
+      report.subdomains[g].name = it->second;
   }
 
   // One pass: every metric of every tetrahedron, struct of arrays in subdomain order.
@@ -371,7 +373,8 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
     const auto sign = CGAL::orientation(cgal_point(p0), cgal_point(p1), cgal_point(p2), cgal_point(p3));
     if (sign == CGAL::POSITIVE) continue;
     ++(sign == CGAL::NEGATIVE ? g.negative_volumes : g.zero_volumes);
-    if (report.bad.size() < options.listed_bad) report.bad.push_back({t, ref_of(t), q[Metric::volume], sign == CGAL::NEGATIVE});
+    if (report.bad.size() < options.listed_bad)
+      report.bad.push_back({t, ref_of(t), q[Metric::volume], sign == CGAL::NEGATIVE});
   }
 
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
@@ -398,14 +401,13 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
     MetricSummary& whole = report.whole.metrics[m];
     whole = summarize(buffer.get(), n, kMetrics[m], options.bins, nullptr, options.percentiles);
     for (std::size_t g = 0; g < ids.size(); ++g)
-      report.subdomains[g].metrics[m] = ids.size() == 1 ? whole
-                                                        : summarize(values[m].get() + start[g], start[g + 1] - start[g],
-                                                                    kMetrics[m], options.bins, &whole.histogram,
-                                                                    options.percentiles);
+      report.subdomains[g].metrics[m] =
+          ids.size() == 1 ? whole
+                          : summarize(values[m].get() + start[g], start[g + 1] - start[g], kMetrics[m], options.bins,
+                                      &whole.histogram, options.percentiles);
   }
   return report;
 }
-
 
 double MetricSummary::percentile(double p) const {
   for (const auto& [q, value] : percentiles)
@@ -423,7 +425,8 @@ void collect_failures(QualityReport& report) {
     std::string first;
     for (const BadTetrahedron& b : report.bad)
       if (b.negative == negative)
-        first += (first.empty() ? "" : ", ") + std::to_string(b.index + 1) + " (subdomain " + std::to_string(b.subdomain) + ")";
+        first += (first.empty() ? "" : ", ") + std::to_string(b.index + 1) + " (subdomain " +
+                 std::to_string(b.subdomain) + ")";
     report.failures.push_back(report.mesh + ": " + std::to_string(count) + " tetrahedra with " +
                               (negative ? "negative" : "zero") + " volume" +
                               (first.empty() ? "" : "; first: " + first + ", numbered from 1 as in the file"));
@@ -438,7 +441,8 @@ void collect_failures(QualityReport& report) {
   if (s.stray_triangles > 0)
     report.failures.push_back(report.mesh + ": " + std::to_string(s.stray_triangles) +
                               " triangles are not a face of any tetrahedron (FLAC3D face groups must be zone faces); "
-                              "first: " + std::to_string(s.first_stray + 1) + ", numbered from 1 as in the file");
+                              "first: " +
+                              std::to_string(s.first_stray + 1) + ", numbered from 1 as in the file");
   if (s.crowded_faces > 0)
     report.failures.push_back(report.mesh + ": " + std::to_string(s.crowded_faces) +
                               " faces are shared by three or more tetrahedra: the tetrahedra overlap");
@@ -453,6 +457,5 @@ void collect_failures(QualityReport& report) {
   for (const RequirementResult& r : report.requirements)
     if (!r.passed) report.failures.push_back("--require '" + r.requirement.text + "': " + r.message);
 }
-
 
 }  // namespace geotet

@@ -33,7 +33,8 @@ std::string pad(const std::string& s, std::size_t width, bool left = false) {
 }
 
 void write_group_text(std::ostream& out, const GroupQuality& g) {
-  std::string head = g.whole_mesh ? std::string("Whole mesh") : "Subdomain " + std::to_string(g.id) + quoted_name(g.name);
+  std::string head =
+      g.whole_mesh ? std::string("Whole mesh") : "Subdomain " + std::to_string(g.id) + quoted_name(g.name);
   out << head << ": " << g.tetrahedra << " tetrahedra, volume " << num(g.volume, 10) << ", " << g.negative_volumes
       << " negative, " << g.zero_volumes << " zero\n";
   out << "  " << pad("metric", 15, true);
@@ -71,8 +72,8 @@ void write_histogram_text(std::ostream& out, const MetricInfo& m, const Histogra
     const double a = h.lo + width * static_cast<double>(k), b = h.lo + width * static_cast<double>(k + 1);
     std::size_t len = top ? (h.counts[k] * 50 + top / 2) / top : 0;
     if (h.counts[k] && len == 0) len = 1;
-    out << "  " << pad(num(a, 4), 9) << " - " << pad(num(b, 4), 9) << " |" << pad(std::string(len, '#'), 50, true) << ' '
-        << h.counts[k] << "\n";
+    out << "  " << pad(num(a, 4), 9) << " - " << pad(num(b, 4), 9) << " |" << pad(std::string(len, '#'), 50, true)
+        << ' ' << h.counts[k] << "\n";
   }
   if (h.above) out << "  " << pad("> " + num(h.hi, 4), 21) << " | " << h.above << "\n";
   out << "\n";
@@ -104,16 +105,16 @@ void write_quality_text(std::ostream& out, const QualityReport& r) {
     const FidelityReport& f = *r.fidelity;
     out << "Fidelity against the model (bounding-box diagonal " << num(f.diagonal) << "; limits: volume error "
         << num(f.options.max_volume_error) << ", distance " << num(f.options.max_distance) << " of the diagonal)\n";
-    out << "  " << pad("stratum", 24, true) << pad("mesh volume", 15) << pad("model volume", 15) << pad("rel. error", 12)
-        << pad("vertices", 10) << pad("max dist", 11) << pad("mean dist", 11) << "  status\n";
+    out << "  " << pad("stratum", 24, true) << pad("mesh volume", 15) << pad("model volume", 15)
+        << pad("rel. error", 12) << pad("vertices", 10) << pad("max dist", 11) << pad("mean dist", 11) << "  status\n";
     for (const StratumFidelity& s : f.strata) {
       out << "  " << pad(std::to_string(s.id) + quoted_name(s.name), 24, true) << pad(num(s.mesh_volume, 10), 15)
-          << pad(num(s.model_volume, 10), 15) << pad(num(s.relative_error, 4), 12) << pad(std::to_string(s.surface_vertices), 10)
-          << pad(num(s.max_distance, 4), 11) << pad(num(s.mean_distance, 4), 11) << "  "
-          << (s.failures.empty() ? "ok" : "FAIL") << "\n";
+          << pad(num(s.model_volume, 10), 15) << pad(num(s.relative_error, 4), 12)
+          << pad(std::to_string(s.surface_vertices), 10) << pad(num(s.max_distance, 4), 11)
+          << pad(num(s.mean_distance, 4), 11) << "  " << (s.failures.empty() ? "ok" : "FAIL") << "\n";
     }
-    out << "  all surface vertices: " << f.surface_vertices << ", max distance " << num(f.max_distance, 4)
-        << ", mean " << num(f.mean_distance, 4) << "\n";
+    out << "  all surface vertices: " << f.surface_vertices << ", max distance " << num(f.max_distance, 4) << ", mean "
+        << num(f.mean_distance, 4) << "\n";
     if (!f.surfaces.empty()) {
       out << "  Surfaces against their own (vertices, centroids, edge midpoints; limit "
           << (f.options.max_surface_distance >= 0 ? num(f.options.max_surface_distance) + " of the diagonal"
@@ -146,8 +147,10 @@ namespace {
 // A name, or null when there is none.
 void name_field(JsonWriter& j, std::string_view key, const std::string& name) {
   j.key(key);
-  if (name.empty()) j.null();
-  else j.value(name);
+  if (name.empty())
+    j.null();
+  else
+    j.value(name);
 }
 
 void write_group_json(JsonWriter& j, const GroupQuality& g) {
@@ -271,8 +274,10 @@ void write_quality_json(std::ostream& out, const QualityReport& r) {
     j.field("max_volume_error", f.options.max_volume_error);
     j.field("max_distance_limit", f.options.max_distance);
     j.key("max_surface_distance_limit");
-    if (f.options.max_surface_distance >= 0) j.value(f.options.max_surface_distance);
-    else j.null();
+    if (f.options.max_surface_distance >= 0)
+      j.value(f.options.max_surface_distance);
+    else
+      j.null();
     j.field("surface_vertices", f.surface_vertices);
     j.field("max_distance", f.max_distance);
     j.field("mean_distance", f.mean_distance);
@@ -329,6 +334,5 @@ void write_quality_json(std::ostream& out, const QualityReport& r) {
   j.end_array();
   j.end_object();
 }
-
 
 }  // namespace geotet

@@ -23,8 +23,6 @@ std::string Requirement::subject() const {
 
 std::string Requirement::stat_text() const { return percentile >= 0 ? "p" + shortest(percentile) : to_string(stat); }
 
-
-
 Requirement parse_requirement(const std::string& text) {
   const std::string where = "--require '" + text + "'";
   const std::string form =
@@ -38,11 +36,16 @@ Requirement parse_requirement(const std::string& text) {
   const char c0 = text[pos];
   const char c1 = pos + 1 < text.size() ? text[pos + 1] : '\0';
   if (c1 == '=') op_len = 2;
-  if (c0 == '<') r.op = op_len == 2 ? CompareOp::le : CompareOp::lt;
-  else if (c0 == '>') r.op = op_len == 2 ? CompareOp::ge : CompareOp::gt;
-  else if (c0 == '=' && op_len == 2) r.op = CompareOp::eq;
-  else if (c0 == '!' && op_len == 2) r.op = CompareOp::ne;
-  else throw Error(where, "'" + std::string(1, c0) + "' is not a comparison; " + form);
+  if (c0 == '<')
+    r.op = op_len == 2 ? CompareOp::le : CompareOp::lt;
+  else if (c0 == '>')
+    r.op = op_len == 2 ? CompareOp::ge : CompareOp::gt;
+  else if (c0 == '=' && op_len == 2)
+    r.op = CompareOp::eq;
+  else if (c0 == '!' && op_len == 2)
+    r.op = CompareOp::ne;
+  else
+    throw Error(where, "'" + std::string(1, c0) + "' is not a comparison; " + form);
 
   const std::string_view rhs = trim(std::string_view(text).substr(pos + op_len));
   double number = 0;
@@ -102,7 +105,8 @@ Requirement parse_requirement(const std::string& text) {
       if (found) {
         r.percentile = p;
         // The fixed ones under another spelling ("p5.0", "p50") are those.
-        for (const auto& [q, fixed] : {std::pair{1.0, Stat::p1}, {5.0, Stat::p5}, {50.0, Stat::median}, {99.0, Stat::p99}})
+        for (const auto& [q, fixed] :
+             {std::pair{1.0, Stat::p1}, {5.0, Stat::p5}, {50.0, Stat::median}, {99.0, Stat::p99}})
           if (p == q) r.stat = fixed, r.percentile = -1;
       }
     }
@@ -156,9 +160,10 @@ std::vector<RequirementResult> evaluate(const std::vector<Requirement>& requirem
     const GroupQuality* g = r.subdomain.empty() ? &report.whole : report.find_group(r.subdomain);
     if (!g) {
       std::string have;
-      for (const GroupQuality& s : report.subdomains) have += (have.empty() ? "" : ", ") + std::to_string(s.id) + quoted_name(s.name);
+      for (const GroupQuality& s : report.subdomains)
+        have += (have.empty() ? "" : ", ") + std::to_string(s.id) + quoted_name(s.name);
       throw Error("--require '" + r.text + "'", "the mesh has no subdomain '" + r.subdomain + "'; it has " +
-                                                   (have.empty() ? std::string("none") : have) + " (name or id)");
+                                                    (have.empty() ? std::string("none") : have) + " (name or id)");
     }
     RequirementResult res;
     res.requirement = r;
@@ -176,6 +181,5 @@ std::vector<RequirementResult> evaluate(const std::vector<Requirement>& requirem
   }
   return results;
 }
-
 
 }  // namespace geotet

@@ -46,21 +46,21 @@ std::string quality_svg(const QualityReport& report, Metric metric) {
 
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H
-    << "\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\">\n"
+    << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
+    << ' ' << H << "\" font-family=\"DejaVu Sans, Arial, Helvetica, sans-serif\">\n"
     << "<rect x=\"0\" y=\"0\" width=\"" << W << "\" height=\"" << H << "\" fill=\"white\"/>\n";
   o << "<text x=\"" << W / 2 << "\" y=\"26\" font-size=\"17\" font-weight=\"bold\" text-anchor=\"middle\">"
     << xml_escape(m.title) << "</text>\n";
-  o << "<text x=\"" << W / 2 << "\" y=\"47\" font-size=\"12\" text-anchor=\"middle\">" << xml_escape(report.mesh) << ": "
-    << report.whole.tetrahedra << " tetrahedra; min " << num(s.stat(Stat::min), 4) << ", median "
+  o << "<text x=\"" << W / 2 << "\" y=\"47\" font-size=\"12\" text-anchor=\"middle\">" << xml_escape(report.mesh)
+    << ": " << report.whole.tetrahedra << " tetrahedra; min " << num(s.stat(Stat::min), 4) << ", median "
     << num(s.stat(Stat::median), 4) << ", mean " << num(s.stat(Stat::mean), 4) << ", max " << num(s.stat(Stat::max), 4)
     << "</text>\n";
   std::string notes = m.higher_is_better ? "higher is better" : "lower is better";
   if (!std::isnan(m.ideal)) notes += "; ideal " + num(m.ideal, 4);
   if (h.below) notes += "; " + std::to_string(h.below) + " below " + num(h.lo, 4) + " not shown";
   if (h.above) notes += "; " + std::to_string(h.above) + " above " + num(h.hi, 4) + " not shown";
-  o << "<text x=\"" << W / 2 << "\" y=\"64\" font-size=\"11\" fill=\"#555\" text-anchor=\"middle\">" << xml_escape(notes)
-    << "</text>\n";
+  o << "<text x=\"" << W / 2 << "\" y=\"64\" font-size=\"11\" fill=\"#555\" text-anchor=\"middle\">"
+    << xml_escape(notes) << "</text>\n";
 
   // Grid lines and y ticks.
   for (double c = 0; c <= ymax + step / 2; c += step) {
@@ -88,15 +88,17 @@ std::string quality_svg(const QualityReport& report, Metric metric) {
         o << "<text x=\"" << fixed(cx) << "\" y=\"" << fixed(y - 3) << "\" font-size=\"10\" text-anchor=\"middle\">"
           << label << "</text>\n";
       else
-        o << "<text x=\"" << fixed(cx + 3.5) << "\" y=\"" << fixed(y - 3) << "\" font-size=\"10\" transform=\"rotate(-90 "
-          << fixed(cx + 3.5) << ' ' << fixed(y - 3) << ")\">" << label << "</text>\n";
+        o << "<text x=\"" << fixed(cx + 3.5) << "\" y=\"" << fixed(y - 3)
+          << "\" font-size=\"10\" transform=\"rotate(-90 " << fixed(cx + 3.5) << ' ' << fixed(y - 3) << ")\">" << label
+          << "</text>\n";
     }
   }
   // The ideal value, when it is inside the range.
   if (!std::isnan(m.ideal) && m.ideal >= h.lo && m.ideal <= h.hi)
-    o << "<line x1=\"" << fixed(X(m.ideal)) << "\" y1=\"" << top << "\" x2=\"" << fixed(X(m.ideal)) << "\" y2=\"" << top + ph
-      << "\" stroke=\"#c03030\" stroke-width=\"1.5\" stroke-dasharray=\"5,4\"/>\n"
-      << "<text x=\"" << fixed(X(m.ideal) + 4) << "\" y=\"" << top + 12 << "\" font-size=\"10\" fill=\"#c03030\">ideal</text>\n";
+    o << "<line x1=\"" << fixed(X(m.ideal)) << "\" y1=\"" << top << "\" x2=\"" << fixed(X(m.ideal)) << "\" y2=\""
+      << top + ph << "\" stroke=\"#c03030\" stroke-width=\"1.5\" stroke-dasharray=\"5,4\"/>\n"
+      << "<text x=\"" << fixed(X(m.ideal) + 4) << "\" y=\"" << top + 12
+      << "\" font-size=\"10\" fill=\"#c03030\">ideal</text>\n";
   // Axes, x ticks at bin edges (at most about 10 labels).
   o << "<line x1=\"" << left << "\" y1=\"" << top + ph << "\" x2=\"" << left + pw << "\" y2=\"" << top + ph
     << "\" stroke=\"black\" stroke-width=\"1.5\"/>\n";
@@ -107,8 +109,8 @@ std::string quality_svg(const QualityReport& report, Metric metric) {
   for (std::size_t k = 0; k <= bins; ++k) {
     const double x = left + bw * static_cast<double>(k);
     const bool labelled = k % every == 0 || k == bins;
-    o << "<line x1=\"" << fixed(x) << "\" y1=\"" << top + ph << "\" x2=\"" << fixed(x) << "\" y2=\"" << top + ph + (labelled ? 6 : 3)
-      << "\" stroke=\"black\"/>\n";
+    o << "<line x1=\"" << fixed(x) << "\" y1=\"" << top + ph << "\" x2=\"" << fixed(x) << "\" y2=\""
+      << top + ph + (labelled ? 6 : 3) << "\" stroke=\"black\"/>\n";
     if (labelled)
       o << "<text x=\"" << fixed(x) << "\" y=\"" << top + ph + 20 << "\" font-size=\"11\" text-anchor=\"middle\">"
         << num(h.lo + (h.hi - h.lo) * static_cast<double>(k) / static_cast<double>(bins), 4) << "</text>\n";
@@ -134,6 +136,5 @@ void write_quality_svgs(const std::string& dir, const QualityReport& report) {
     out.commit();
   }
 }
-
 
 }  // namespace geotet

@@ -21,7 +21,7 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 }  // namespace
 
 struct TriangleSearch::Impl {
-  std::vector<Triangle3> triangles;  // the non-degenerate ones
+  std::vector<Triangle3> triangles;     // the non-degenerate ones
   std::vector<std::uint32_t> original;  // their index in the caller's list
   std::vector<Triangle> indices;
   const std::vector<Point>* vertices;

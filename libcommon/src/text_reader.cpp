@@ -59,7 +59,8 @@ double parse_double(const TextReader& reader, std::string_view word, const char*
   auto [ptr, ec] = std::from_chars(first, last, value);
   if (ec != std::errc() || ptr != last || word.empty())
     reader.fail(std::string("expected a number for ") + what + ", found " + printable(word));
-  if (!std::isfinite(value)) reader.fail(std::string(what) + " is " + printable(word) + "; coordinates must be finite numbers");
+  if (!std::isfinite(value))
+    reader.fail(std::string(what) + " is " + printable(word) + "; coordinates must be finite numbers");
   return value;
 }
 
@@ -85,7 +86,10 @@ std::string quote(std::string_view name) {
   std::string out = "\"";
   for (char c : name) {
     if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') { out += "\\n"; continue; }
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
     out += c;
   }
   return out + "\"";
@@ -108,8 +112,10 @@ bool xml_escape(std::string_view name, std::string& out) {
         case '\n': out += "&#10;"; break;
         case '\r': out += "&#13;"; break;
         default:
-          if (c < 0x20 || c == 0x7f) out += '_', exact = false;
-          else out += static_cast<char>(c);
+          if (c < 0x20 || c == 0x7f)
+            out += '_', exact = false;
+          else
+            out += static_cast<char>(c);
       }
       ++i;
       continue;
@@ -141,7 +147,10 @@ std::string parse_quoted(const TextReader& reader, std::string_view text, std::s
   std::string out;
   for (++pos; pos < text.size(); ++pos) {
     char c = text[pos];
-    if (c == '"') { ++pos; return out; }
+    if (c == '"') {
+      ++pos;
+      return out;
+    }
     if (c == '\\' && pos + 1 < text.size()) {
       char e = text[++pos];
       out += e == 'n' ? '\n' : e;

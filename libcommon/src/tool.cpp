@@ -23,9 +23,7 @@ constexpr const char* kExitStatusFooter =
     "2 usage, I/O, malformed file or internal error.";
 }  // namespace
 
-std::string version_string(const std::string& tool_name) {
-  return tool_name + " (GeoTet) " + GEOTET_VERSION;
-}
+std::string version_string(const std::string& tool_name) { return tool_name + " (GeoTet) " + GEOTET_VERSION; }
 
 Tool::Tool(std::string name, std::string summary)
     : name_(std::move(name)), app_(std::move(summary), name_), line_(std::make_shared<ProgressLine>()) {

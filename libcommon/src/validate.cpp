@@ -91,9 +91,7 @@ constexpr double kDegree = M_PI / 180.0;
 Point midpoint(const Point& a, const Point& b) { return 0.5 * (a + b); }
 
 // Angle in degrees between two vectors (0 when one is null).
-double angle_between(const Point& u, const Point& w) {
-  return std::atan2(norm(cross(u, w)), dot(u, w)) / kDegree;
-}
+double angle_between(const Point& u, const Point& w) { return std::atan2(norm(cross(u, w)), dot(u, w)) / kDegree; }
 
 // Runs the checks over the complex flattened into one list of triangles, surface after surface.
 class Validator {
@@ -131,7 +129,7 @@ class Validator {
   const ProgressCallback& progress_;
   ValidationReport report_;
 
-  std::vector<Triangle> tris_;     // repeated-vertex triangles replaced by {v, v, v}: no edges
+  std::vector<Triangle> tris_;  // repeated-vertex triangles replaced by {v, v, v}: no edges
   std::vector<TriangleRef> refs_;
   std::vector<std::uint32_t> surface_begin_;  // first triangle of each surface, then the total
   std::vector<char> degenerate_;              // 0 no, 1 repeated vertex, 2 zero area
@@ -145,7 +143,8 @@ class Validator {
     std::uint32_t surface, lo, hi;
   };
   std::vector<FreeEdge> free_edges_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> feature_ends_;  // (vertex, other end) per feature edge, both ways
+  std::vector<std::pair<std::uint32_t, std::uint32_t>>
+      feature_ends_;  // (vertex, other end) per feature edge, both ways
 
   const Point& P(std::uint32_t v) const { return c_.vertices[v]; }
   std::uint32_t surface_of(std::uint32_t t) const { return refs_[t].surface; }
@@ -177,7 +176,9 @@ class Validator {
     return it != last && it->first == surface ? it->second : kNone;
   }
   bool surface_uses(std::uint32_t surface, std::uint32_t v) const { return triangle_of(v, surface) != kNone; }
-  std::uint32_t first_surface_of_vertex(std::uint32_t v) const { return vertex_surfaces_[vertex_surfaces_begin_[v]].first; }
+  std::uint32_t first_surface_of_vertex(std::uint32_t v) const {
+    return vertex_surfaces_[vertex_surfaces_begin_[v]].first;
+  }
 
   void add(Check check, Problem problem) {
     CheckResult& result = report_[check];
@@ -315,9 +316,8 @@ class Validator {
   // edges, near-tangent junctions, short edges, fans for the vertex check.
   void check_edges() {
     std::vector<double> lengths;
-    edges_->for_each_edge([&](const EdgeUse* first, const EdgeUse*) {
-      lengths.push_back(distance(P(first->lo), P(first->hi)));
-    });
+    edges_->for_each_edge(
+        [&](const EdgeUse* first, const EdgeUse*) { lengths.push_back(distance(P(first->lo), P(first->hi))); });
     report_.edges = lengths.size();
     if (!lengths.empty()) {
       auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
@@ -443,7 +443,9 @@ class Validator {
     fans.erase(std::unique(fans.begin(), fans.end()), fans.end());
     for (std::size_t i = 0; i < fans.size();) {
       std::size_t j = i + 1;
-      while (j < fans.size() && std::get<0>(fans[j]) == std::get<0>(fans[i]) && std::get<1>(fans[j]) == std::get<1>(fans[i])) ++j;
+      while (j < fans.size() && std::get<0>(fans[j]) == std::get<0>(fans[i]) &&
+             std::get<1>(fans[j]) == std::get<1>(fans[i]))
+        ++j;
       if (j - i >= 2) {
         const std::uint32_t v = std::get<0>(fans[i]);
         Problem p;
@@ -576,13 +578,11 @@ class Validator {
   }
 
   // Feature curves closer to each other than curve_distance (0: half the
-  // median edge, a gap the input's own resolution cannot show): CGAL's protecting balls on two curves may not overlap, so they
-  // shrink to about half the gap along it. Two feature edges closer than that
-  // count only when the way between them along the feature curves is more than
-  // kDetourFactor times their gap: near a corner curves are close because they
-  // meet (check_feature_corners judges the angle there), not because they run
-  // side by side. Reported once per pair of curves (chains of feature edges
-  // between vertices with other than two of them), where they are closest.
+  // median edge, a gap the input's own resolution cannot show): CGAL's protecting balls on two curves may not overlap,
+  // so they shrink to about half the gap along it. Two feature edges closer than that count only when the way between
+  // them along the feature curves is more than kDetourFactor times their gap: near a corner curves are close because
+  // they meet (check_feature_corners judges the angle there), not because they run side by side. Reported once per pair
+  // of curves (chains of feature edges between vertices with other than two of them), where they are closest.
   void check_close_curves() {
     constexpr double kDetourFactor = 4;
     const double limit = options_.curve_distance > 0 ? options_.curve_distance : 0.5 * report_.median_edge;
@@ -787,7 +787,10 @@ class Validator {
       ++sum.pairs;
       sum.length += contact.length;
       const std::string kind = contact.kind;
-      (kind == "crossing" ? sum.crossing : kind == "point" ? sum.points : kind == "touching" ? sum.touching : sum.overlapping) += 1;
+      (kind == "crossing"   ? sum.crossing
+       : kind == "point"    ? sum.points
+       : kind == "touching" ? sum.touching
+                            : sum.overlapping) += 1;
       Problem p;
       p.surfaces = {sa, sb};
       p.triangles = {site(a), site(b)};

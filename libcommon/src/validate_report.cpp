@@ -46,7 +46,8 @@ std::string surface_list(const SurfaceComplex& c, const std::vector<std::uint32_
 const char* meaning(Check check) {
   switch (check) {
     case Check::self_intersection: return "pairs of triangles of one surface that meet beyond a shared vertex or edge";
-    case Check::surface_intersection: return "pairs of triangles of two surfaces that meet beyond a shared vertex or edge";
+    case Check::surface_intersection:
+      return "pairs of triangles of two surfaces that meet beyond a shared vertex or edge";
     case Check::t_junction: return "vertices lying inside an edge: the borders are not shared exactly";
     case Check::degenerate_triangle: return "triangles with a repeated vertex or zero area";
     case Check::duplicate_triangle: return "triangles with the same three vertices as another";
@@ -81,8 +82,7 @@ std::string problem_text(const SurfaceComplex& c, Check check, const Problem& p)
     case Check::duplicate_triangle: return tri(1) + " repeats " + tri(0) + " (" + p.detail + ")" + at;
     case Check::non_manifold_edge:
       return "edge " + edge() + " of " + surface_name(c, p.surfaces[0]) + " has " + num(p.value) + " triangles" + at;
-    case Check::non_orientable:
-      return "surface " + surface_name(c, p.surfaces[0]) + " turns over near " + tri(0) + at;
+    case Check::non_orientable: return "surface " + surface_name(c, p.surfaces[0]) + " turns over near " + tri(0) + at;
     case Check::isolated_vertex: return "vertex " + vertex() + at;
     case Check::non_manifold_vertex:
       return "vertex " + vertex() + " of " + surface_name(c, p.surfaces[0]) + " joins " + num(p.value) + " fans" + at;
@@ -111,13 +111,12 @@ std::string problem_text(const SurfaceComplex& c, Check check, const Problem& p)
 // A check's line in the summary table.
 std::string result_text(const CheckResult& r) {
   if (r.count == 0) return "OK";
-  const char* unit = r.check == Check::free_border ? (r.count == 1 ? " chain" : " chains")
-                                                    : (r.count == 1 ? " problem" : " problems");
+  const char* unit =
+      r.check == Check::free_border ? (r.count == 1 ? " chain" : " chains") : (r.count == 1 ? " problem" : " problems");
   return std::to_string(r.count) + unit;
 }
 
 // JSON ----------------------------------------------------------------------
-
 
 void json_names(JsonWriter& j, const SurfaceComplex& c, const std::vector<std::uint32_t>& surfaces) {
   j.begin_array(Layout::one_line);
@@ -193,7 +192,10 @@ struct ProblemCells {
         const int surface = p.surfaces.empty() ? -1 : static_cast<int>(p.surfaces.front());
         for (const TriangleSite& t : p.triangles) {
           const Triangle& tri = c.surfaces[t.surface].parts[t.part].triangles[t.index];
-          polys.push_back({{point(tri[0]), point(tri[1]), point(tri[2])}, check, problem, static_cast<int>(t.surface),
+          polys.push_back({{point(tri[0]), point(tri[1]), point(tri[2])},
+                           check,
+                           problem,
+                           static_cast<int>(t.surface),
                            static_cast<int>(t.triangle)});
         }
         for (const auto& e : p.edges) lines.push_back({{point(e[0]), point(e[1])}, check, problem, surface, -1});
@@ -262,7 +264,8 @@ void write_problems_obj(const std::string& path, const SurfaceComplex& c, const 
   std::ostream& o = out.stream();
   o << "# geo-validate: offending elements, one group per check\n";
   for (std::uint32_t v : cells.vertices)
-    o << "v " << num(c.vertices[v][0], 17) << ' ' << num(c.vertices[v][1], 17) << ' ' << num(c.vertices[v][2], 17) << '\n';
+    o << "v " << num(c.vertices[v][0], 17) << ' ' << num(c.vertices[v][1], 17) << ' ' << num(c.vertices[v][2], 17)
+      << '\n';
   for (std::size_t k = 0; k < kCheckCount; ++k) {
     const int check = static_cast<int>(k);
     bool header = false;
@@ -296,11 +299,11 @@ void write_validation_text(std::ostream& out, const SurfaceComplex& c, const Val
                            std::size_t max_listed) {
   out << "model: " << r.surfaces << " surfaces, " << r.triangles << " triangles, " << r.vertices << " vertices, "
       << r.edges << " edges\n";
-  out << "bounding box: " << point_text(r.box_min) << " .. " << point_text(r.box_max) << ", diagonal " << num(r.diagonal)
-      << "\n";
+  out << "bounding box: " << point_text(r.box_min) << " .. " << point_text(r.box_max) << ", diagonal "
+      << num(r.diagonal) << "\n";
   out << "median edge " << num(r.median_edge) << "; short edges below " << num(r.short_edge) << " (ratio "
-      << num(r.options.short_edge_ratio) << "); gap tolerance " << num(r.gap_tolerance) << " (" << num(r.options.gap_tolerance)
-      << " of the diagonal)\n\n";
+      << num(r.options.short_edge_ratio) << "); gap tolerance " << num(r.gap_tolerance) << " ("
+      << num(r.options.gap_tolerance) << " of the diagonal)\n\n";
 
   out << "check                  severity  result\n";
   for (const CheckResult& check : r.checks) {
@@ -319,8 +322,9 @@ void write_validation_text(std::ostream& out, const SurfaceComplex& c, const Val
       for (const IntersectionSummary& s : r.intersections) {
         if ((s.a == s.b) != (check.check == Check::self_intersection)) continue;
         std::string kinds;
-        for (const auto& [n, kind] : {std::pair{s.crossing, "crossing"}, std::pair{s.points, "at a single point"},
-                                      std::pair{s.touching, "touching along an edge"}, std::pair{s.overlapping, "overlapping"}})
+        for (const auto& [n, kind] :
+             {std::pair{s.crossing, "crossing"}, std::pair{s.points, "at a single point"},
+              std::pair{s.touching, "touching along an edge"}, std::pair{s.overlapping, "overlapping"}})
           if (n) kinds += (kinds.empty() ? "" : ", ") + std::to_string(n) + " " + kind;
         out << "  " << (s.a == s.b ? surface_name(c, s.a) : surface_name(c, s.a) + " x " + surface_name(c, s.b)) << ": "
             << s.pairs << " pairs (" << kinds << "), intersection length " << num(s.length) << '\n';
@@ -331,8 +335,8 @@ void write_validation_text(std::ostream& out, const SurfaceComplex& c, const Val
             << " vertices, largest gap " << num(s.max_gap) << '\n';
     } else if (check.check == Check::free_border) {
       for (const FreeBorderSummary& s : r.free_borders)
-        out << "  " << surface_name(c, s.surface) << ": " << s.chains << (s.chains == 1 ? " chain, " : " chains, ") << s.edges
-            << " edges, length " << num(s.length) << '\n';
+        out << "  " << surface_name(c, s.surface) << ": " << s.chains << (s.chains == 1 ? " chain, " : " chains, ")
+            << s.edges << " edges, length " << num(s.length) << '\n';
     }
     const std::size_t listed = std::min(max_listed, check.problems.size());
     for (std::size_t i = 0; i < listed; ++i)

@@ -146,8 +146,8 @@ using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constrai
 using P2 = K::Point_2;
 
 struct Patch {
-  int iu = 0, iv = 1;                        // the 3D coordinates that parameterise it
-  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;     // its extent in (u, v), for the interior lattice
+  int iu = 0, iv = 1;                         // the 3D coordinates that parameterise it
+  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;      // its extent in (u, v), for the interior lattice
   std::function<Point(double, double)> lift;  // (u, v) -> the 3D point of an interior lattice point
   std::vector<Polyline> constraints;          // border and junction polylines (exact 3D points)
   std::function<int(double, double)> part;    // (u, v) in a region -> index of its part in the surface
@@ -270,7 +270,8 @@ void mesh_patch(const Patch& patch, double h, SurfaceOut& out) {
     if (r == 0) continue;
     const int p = region_part[static_cast<std::size_t>(r)];
     if (p < 0 || static_cast<std::size_t>(p) >= out.parts.size()) fail(out.name + ": a region has no part");
-    Tri t{points[static_cast<std::size_t>(f->vertex(0)->info())], points[static_cast<std::size_t>(f->vertex(1)->info())],
+    Tri t{points[static_cast<std::size_t>(f->vertex(0)->info())],
+          points[static_cast<std::size_t>(f->vertex(1)->info())],
           points[static_cast<std::size_t>(f->vertex(2)->info())]};
     if (flip) std::swap(t[1], t[2]);
     out.parts[static_cast<std::size_t>(p)].tris.push_back(t);
@@ -342,9 +343,8 @@ Model layercake(const std::string& name, const LayercakeVariant& var, double h) 
   m.broken = var.crossing || var.tjunction || var.hole || var.selfintersect || var.gap;
   if (var.with_h2) {
     const std::array<double, 3> v = layercake_volumes();
-    m.strata = {{1, "lower", {{50, 40, 10}}, v[0]},
-                {2, "middle", {{50, 40, 30}}, v[1]},
-                {3, "upper", {{50, 40, 50}}, v[2]}};
+    m.strata = {
+        {1, "lower", {{50, 40, 10}}, v[0]}, {2, "middle", {{50, 40, 30}}, v[1]}, {3, "upper", {{50, 40, 50}}, v[2]}};
   } else {
     // The lens: a hexagonal bipyramid, radius 15, apexes 4 above and below.
     const double hexagon = 1.5 * std::sqrt(3.0) * 15.0 * 15.0;
@@ -469,9 +469,9 @@ Model layercake(const std::string& name, const LayercakeVariant& var, double h) 
     SurfaceOut& s = m.surface("h1");
     const Point c = interior_vertex_near(s, 50, 40);
     auto& tris = s.parts[0].tris;
-    tris.erase(std::remove_if(tris.begin(), tris.end(),
-                              [&](const Tri& t) { return t[0] == c || t[1] == c || t[2] == c; }),
-               tris.end());
+    tris.erase(
+        std::remove_if(tris.begin(), tris.end(), [&](const Tri& t) { return t[0] == c || t[1] == c || t[2] == c; }),
+        tris.end());
   }
 
   if (var.selfintersect) {
@@ -516,10 +516,14 @@ Model lens(double h) {
   const Point centre{50, 40, 40};
   const double r = 15, half = 15 * std::sqrt(3.0) / 2;
   // Corners 0..5: the hexagon, counter-clockwise seen from above; 6 the top apex; 7 the bottom one.
-  const std::array<Point, 8> c{Point{50 + r, 40, 40},          Point{50 + r / 2, 40 + half, 40},
-                               Point{50 - r / 2, 40 + half, 40}, Point{50 - r, 40, 40},
-                               Point{50 - r / 2, 40 - half, 40}, Point{50 + r / 2, 40 - half, 40},
-                               Point{50, 40, 44},               Point{50, 40, 36}};
+  const std::array<Point, 8> c{Point{50 + r, 40, 40},
+                               Point{50 + r / 2, 40 + half, 40},
+                               Point{50 - r / 2, 40 + half, 40},
+                               Point{50 - r, 40, 40},
+                               Point{50 - r / 2, 40 - half, 40},
+                               Point{50 + r / 2, 40 - half, 40},
+                               Point{50, 40, 44},
+                               Point{50, 40, 36}};
   const int n = 4;  // each face is cut into n*n triangles
   // A point on the edge between corners a and b, k/n of the way from the lower-numbered
   // corner: computed the same way by both faces that share the edge.
@@ -591,12 +595,8 @@ Model faulted(double h) {
 
   // Cross-sections in (x, z), extruded along y over kY: the analytic volumes.
   auto f = fault_x;
-  auto slab_west = [&](double za, double zb) {
-    return shoelace({{0, za}, {f(za), za}, {f(zb), zb}, {0, zb}});
-  };
-  auto slab_east = [&](double za, double zb) {
-    return shoelace({{f(za), za}, {kX, za}, {kX, zb}, {f(zb), zb}});
-  };
+  auto slab_west = [&](double za, double zb) { return shoelace({{0, za}, {f(za), za}, {f(zb), zb}, {0, zb}}); };
+  auto slab_east = [&](double za, double zb) { return shoelace({{f(za), za}, {kX, za}, {kX, zb}, {f(zb), zb}}); };
   const double bottoms_w[5] = {0, west[0], west[1], west[2], west[3]};
   const double bottoms_e[5] = {0, east[0], east[1], east[2], east[3]};
   for (int s = 0; s < 4; ++s) {
@@ -613,7 +613,8 @@ Model faulted(double h) {
     Stratum st;
     st.id = 5;
     st.name = "L3";
-    st.volume = kY * shoelace({{0, west[3]}, {f(west[3]), west[3]}, {f(east[3]), east[3]}, {kX, east[3]}, {kX, kZ}, {0, kZ}});
+    st.volume =
+        kY * shoelace({{0, west[3]}, {f(west[3]), west[3]}, {f(east[3]), east[3]}, {kX, east[3]}, {kX, kZ}, {0, kZ}});
     st.seeds = {{50, 40, 55}};
     m.strata.push_back(st);
   }
@@ -648,7 +649,8 @@ Model faulted(double h) {
   };
   const Polyline v00 = vertical(0, 0, west), v01 = vertical(0, kY, west);
   const Polyline v10 = vertical(kX, 0, east), v11 = vertical(kX, kY, east);
-  const Polyline bS = chain({B(0, 0, 0), F(0, 0), B(kX, 0, 0)}, h), bN = chain({B(0, kY, 0), F(kY, 0), B(kX, kY, 0)}, h);
+  const Polyline bS = chain({B(0, 0, 0), F(0, 0), B(kX, 0, 0)}, h),
+                 bN = chain({B(0, kY, 0), F(kY, 0), B(kX, kY, 0)}, h);
   const Polyline bW = line(B(0, 0, 0), B(0, kY, 0), h), bE = line(B(kX, 0, 0), B(kX, kY, 0), h);
   const Polyline tS = line(B(0, 0, kZ), B(kX, 0, kZ), h), tN = line(B(0, kY, kZ), B(kX, kY, kZ), h);
   const Polyline tW = line(B(0, 0, kZ), B(0, kY, kZ), h), tE = line(B(kX, 0, kZ), B(kX, kY, kZ), h);
@@ -794,8 +796,8 @@ Model hardcorner(double h) {
   Model m;
   m.name = "hardcorner";
   // The levels from the bottom up: bottom, h1, h2, top.
-  const std::array<std::function<double(double, double)>, 4> level{
-      [](double, double) { return 0.0; }, h1z, h2z, [](double, double) { return kZ; }};
+  const std::array<std::function<double(double, double)>, 4> level{[](double, double) { return 0.0; }, h1z, h2z,
+                                                                   [](double, double) { return kZ; }};
   auto P = [&](std::size_t k, double x, double y) { return Point{x, y, level[k](x, y)}; };
   auto stratum = [](double x, double y, double z) { return z < h1z(x, y) ? 0 : z < h2z(x, y) ? 1 : 2; };
   // Pieces in plan: 0 west of fault_a, 1 east of it outside the wedge, 2 the wedge.
@@ -807,8 +809,10 @@ Model hardcorner(double h) {
   const double xw = fault_b_x(76) / 2 + kFaultA / 2;  // the middle of the wedge at y = 76
   for (std::size_t s = 0; s < 3; ++s) {
     auto mid = [&](double x, double y) { return 0.5 * (level[s](x, y) + level[s + 1](x, y)); };
-    m.strata.push_back({static_cast<int>(s) + 1, names[s],
-                        {{25, 40, mid(25, 40)}, {75, 40, mid(75, 40)}, {xw, 76, mid(xw, 76)}}, volumes[s]});
+    m.strata.push_back({static_cast<int>(s) + 1,
+                        names[s],
+                        {{25, 40, mid(25, 40)}, {75, 40, mid(75, 40)}, {xw, 76, mid(xw, 76)}},
+                        volumes[s]});
   }
 
   // Lines at each level: on the walls, split where the faults meet them, and the faults' traces.
@@ -943,15 +947,40 @@ Model raw_faulted() {
   m.name = "raw_faulted";
   m.raw = true;
   SurfaceOut fault = make_surface("fault", SurfaceKind::fault, {});
-  grid_sheet(fault, [](double y, double z) { return Point{50, y, z}; }, -4, 84, 0, 57, 11, 6);
+  grid_sheet(
+      fault,
+      [](double y, double z) {
+        return Point{50, y, z};
+      },
+      -4, 84, 0, 57, 11, 6);
   SurfaceOut h1 = make_surface("h1", SurfaceKind::horizon, {});
-  grid_sheet(h1, [](double x, double y) { return Point{x, y, 20 + 0.05 * x}; }, 0, 50.5, 0, 77, 6, 8);
-  grid_sheet(h1, [](double x, double y) { return Point{x, y, 26 + 0.05 * x}; }, 49.1, 100, 0, 77, 6, 8);
+  grid_sheet(
+      h1,
+      [](double x, double y) {
+        return Point{x, y, 20 + 0.05 * x};
+      },
+      0, 50.5, 0, 77, 6, 8);
+  grid_sheet(
+      h1,
+      [](double x, double y) {
+        return Point{x, y, 26 + 0.05 * x};
+      },
+      49.1, 100, 0, 77, 6, 8);
   const Tri edge = h1.parts[0].tris[0];
   h1.parts[0].tris.push_back({edge[0], edge[0], edge[1]});  // a repeated vertex
   SurfaceOut h2 = make_surface("h2", SurfaceKind::horizon, {});
-  grid_sheet(h2, [](double x, double y) { return Point{x, y, 40 - 0.03 * y}; }, 0, 50.7, 0, 77, 6, 8);
-  grid_sheet(h2, [](double x, double y) { return Point{x, y, 45 - 0.03 * y}; }, 49.4, 98, 0, 77, 6, 8);
+  grid_sheet(
+      h2,
+      [](double x, double y) {
+        return Point{x, y, 40 - 0.03 * y};
+      },
+      0, 50.7, 0, 77, 6, 8);
+  grid_sheet(
+      h2,
+      [](double x, double y) {
+        return Point{x, y, 45 - 0.03 * y};
+      },
+      49.4, 98, 0, 77, 6, 8);
   h2.parts[1].tris.push_back(h2.parts[1].tris[5]);  // a duplicated triangle
   m.surfaces = {fault, h1, h2};
   m.strata = {{1, "lower", {{20, 40, 10}, {80, 40, 10}}, 0},
@@ -970,11 +999,26 @@ Model raw_faults() {
   m.name = "raw_faults";
   m.raw = true;
   SurfaceOut f1 = make_surface("f1", SurfaceKind::fault, {});
-  grid_sheet(f1, [](double y, double z) { return Point{40 + 0.1 * z, y, z}; }, -3, 83, 0, 57, 10, 7);
+  grid_sheet(
+      f1,
+      [](double y, double z) {
+        return Point{40 + 0.1 * z, y, z};
+      },
+      -3, 83, 0, 57, 10, 7);
   SurfaceOut f2 = make_surface("f2", SurfaceKind::fault, {});
-  grid_sheet(f2, [](double x, double z) { return Point{x, 30 + 0.2 * x, z}; }, -2, 102, -2, 62, 12, 7);
+  grid_sheet(
+      f2,
+      [](double x, double z) {
+        return Point{x, 30 + 0.2 * x, z};
+      },
+      -2, 102, -2, 62, 12, 7);
   SurfaceOut f3 = make_surface("f3", SurfaceKind::fault, {});
-  grid_sheet(f3, [](double y, double z) { return Point{70 + 0.05 * y, y, z}; }, 46.5, 83, 0, 60, 5, 7);
+  grid_sheet(
+      f3,
+      [](double y, double z) {
+        return Point{70 + 0.05 * y, y, z};
+      },
+      46.5, 83, 0, 60, 5, 7);
   m.surfaces = {f1, f2, f3};
   m.strata = {{1, "south_west", {{20, 10, 30}}, 0},
               {2, "north_west", {{20, 60, 30}}, 0},
@@ -1032,13 +1076,17 @@ Model random_model(std::uint64_t seed) {
     fault.dip = r.uniform(-0.25, 0.25);
     fault.strike = r.uniform(-0.1, 0.1);
     fault.throw_z = r.uniform(-20, 20);
-    fault.zlo = r.chance(0.3) ? r.uniform(3, 20) : -past() - 0.5;   // may end inside the box
+    fault.zlo = r.chance(0.3) ? r.uniform(3, 20) : -past() - 0.5;  // may end inside the box
     fault.zhi = r.chance(0.3) ? r.uniform(40, 57) : 60 + past() + 0.5;
     const double ylo = r.chance(0.2) ? r.uniform(4, 20) : -std::abs(past()) - 0.5;
     const double yhi = r.chance(0.2) ? r.uniform(60, 76) : 80 + std::abs(past()) + 0.5;
     SurfaceOut sheet = make_surface("fault" + std::to_string(f + 1), SurfaceKind::fault, {});
-    grid_sheet(sheet, [fault](double y, double z) { return Point{fault.x(y, z), y, z}; }, ylo, yhi, fault.zlo,
-               fault.zhi, cells(), cells());
+    grid_sheet(
+        sheet,
+        [fault](double y, double z) {
+          return Point{fault.x(y, z), y, z};
+        },
+        ylo, yhi, fault.zlo, fault.zhi, cells(), cells());
     m.surfaces.push_back(sheet);
     faults.push_back(fault);
   }
@@ -1176,7 +1224,8 @@ int main(int argc, char** argv) {
     if (random) {
       char* end = nullptr;
       const unsigned long long seed = std::strtoull(argv[2], &end, 10);
-      if (*argv[2] == '\0' || *end != '\0') fail(std::string("--random: the seed must be a whole number, got ") + argv[2]);
+      if (*argv[2] == '\0' || *end != '\0')
+        fail(std::string("--random: the seed must be a whole number, got ") + argv[2]);
       const std::filesystem::path dir(argv[3]);
       std::filesystem::create_directories(dir);
       write_model(random_model(seed), dir);

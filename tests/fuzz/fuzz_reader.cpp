@@ -23,7 +23,9 @@ extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
     if (arg == "--print") g_print = true;
   }
   if (!geotet::fuzz::is_known_format(g_format)) {
-    std::fprintf(stderr, "geotet_fuzz: error: give the reader with --format=F (gtc ts ml off obj stl ply vtp vtk mesh msh vtu)\n");
+    std::fprintf(
+        stderr,
+        "geotet_fuzz: error: give the reader with --format=F (gtc ts ml off obj stl ply vtp vtk mesh msh vtu)\n");
     std::exit(2);
   }
   g_label = "fuzz." + g_format;

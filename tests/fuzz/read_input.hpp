@@ -29,8 +29,10 @@ inline bool is_known_format(const std::string& format) {
 inline void read_input(const std::string& format, const std::string& bytes, const std::string& label) {
   if (format == "mesh" || format == "msh") {
     std::istringstream in(bytes);
-    if (format == "mesh") read_medit(in, label);
-    else read_gmsh(in, label);
+    if (format == "mesh")
+      read_medit(in, label);
+    else
+      read_gmsh(in, label);
   } else if (format == "vtu") {
     read_vtu(bytes, label);
   } else {

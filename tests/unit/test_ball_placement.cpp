@@ -48,8 +48,10 @@ class PolylineDomain {
     Curve c;
     if (a >= 0) c.points.push_back(corners_[a]);
     c.points.insert(c.points.end(), inner.begin(), inner.end());
-    if (a >= 0) c.points.push_back(corners_[b]);
-    else c.points.push_back(inner.front());
+    if (a >= 0)
+      c.points.push_back(corners_[b]);
+    else
+      c.points.push_back(inner.front());
     c.loop = a < 0;
     curves_.push_back(c);
   }

@@ -77,8 +77,7 @@ Judged judge(const SurfaceComplex& complex, const MeshOptions& options) {
                                     &error, &stop, nullptr, &inserted);
   if (!judged.placement.placed) return judged;
   const auto before = balls_of(c3t3);
-  Protection protection(c3t3, *built.domain, EdgeSize{&sizes}, plan.edge_min_size, options.max_vertices, &error,
-                        &stop);
+  Protection protection(c3t3, *built.domain, EdgeSize{&sizes}, plan.edge_min_size, options.max_vertices, &error, &stop);
   auto& unchecked = protection.*exposed(cgal_adapter::UncheckedVerticesOf<Protection, VertexSet>{});
   unchecked.insert(inserted.begin(), inserted.end());  // as after CGAL's own placement: every ball
   (protection.*exposed(cgal_adapter::RefineBallsOf<Protection>{}))();
@@ -94,8 +93,8 @@ void expect_cgal_changes_nothing(const std::string& path, const MeshOptions& opt
   std::cout << "[ balls    ] " << label << ": " << judged.placement.balls << " balls in " << judged.placement.rounds
             << " rounds, " << judged.placement.special << " at the floor; CGAL's check changed " << judged.changed
             << "\n";
-  EXPECT_TRUE(judged.placement.settled) << label << ": the layout broke CGAL's rules after "
-                                        << judged.placement.rounds << " rounds";
+  EXPECT_TRUE(judged.placement.settled) << label << ": the layout broke CGAL's rules after " << judged.placement.rounds
+                                        << " rounds";
   ASSERT_TRUE(judged.placement.placed) << label;
   EXPECT_GT(judged.placement.balls, 0u) << label;
   EXPECT_EQ(judged.changed, 0u) << label << ": CGAL's refine_balls changed our balls";

@@ -7,18 +7,18 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <numeric>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <sstream>
 
+#include "conform/conform_steps.hpp"
 #include "geotet/conform.hpp"
 #include "geotet/error.hpp"
 #include "geotet/label.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/validate.hpp"
-#include "conform/conform_steps.hpp"
 
 namespace {
 
@@ -152,7 +152,8 @@ TEST(Conform, AValidComplexKeepsItsVolumes) {
 
 TEST(Conform, SmallHoleIsFilledAndReported) {
   SurfaceComplex c;
-  add_sheet(c, "h", -5, 105, -5, 85, 10, [](double, double) { return 30.0; }, true);
+  add_sheet(
+      c, "h", -5, 105, -5, 85, 10, [](double, double) { return 30.0; }, true);
   const ConformResult r = geotet::conform_surfaces(c, box_options());
   expect_valid(r.complex);
   EXPECT_EQ(changes(r, "h").holes_filled, 1u);

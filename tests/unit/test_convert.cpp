@@ -213,7 +213,9 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-std::string temp_path(const std::string& name) { return ::testing::TempDir() + "geotet_convert_" + std::to_string(::getpid()) + "_" + name; }
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "geotet_convert_" + std::to_string(::getpid()) + "_" + name;
+}
 
 template <class F>
 Error error_of(F&& f) {
@@ -234,7 +236,7 @@ TEST(ConvertSkin, BoxHasExactlySixSides) {
   const TetMesh mesh = box_mesh();
   const std::vector<BoundarySide> sides = classify_skin(mesh);
   ASSERT_EQ(sides.size(), 6u);
-  std::map<std::string, Point> expected = {{"East", {1, 0, 0}},  {"West", {-1, 0, 0}}, {"North", {0, 1, 0}},
+  std::map<std::string, Point> expected = {{"East", {1, 0, 0}},   {"West", {-1, 0, 0}}, {"North", {0, 1, 0}},
                                            {"South", {0, -1, 0}}, {"Top", {0, 0, 1}},   {"Bottom", {0, 0, -1}}};
   for (const BoundarySide& side : sides) {
     ASSERT_TRUE(expected.count(side.name)) << side.name;
@@ -652,8 +654,7 @@ TEST(ConvertVtu, NamesAreComponentNamesThatReadBackExactly) {
   mesh.subdomain_names = {{1, "bad\x01"}, {2, "latin\xe8"}};
   const VtuSummary lossy = write_vtu(path, mesh);
   EXPECT_EQ(lossy.warnings.size(), 2u);
-  EXPECT_EQ(read_vtu(read_file(path), path).subdomain_names,
-            (std::map<int, std::string>{{1, "bad_"}, {2, "latin_"}}));
+  EXPECT_EQ(read_vtu(read_file(path), path).subdomain_names, (std::map<int, std::string>{{1, "bad_"}, {2, "latin_"}}));
   std::remove(path.c_str());
 }
 
@@ -712,7 +713,8 @@ TEST(ConvertReadAny, ByExtensionThenByContent) {
   expect_two_tetrahedra(read_any_mesh(path, MeshFormat::automatic, {}, &report));
   EXPECT_EQ(report.format, MeshFormat::gmsh);
   std::ofstream(path) << "solid x\n";
-  EXPECT_NE(std::string(error_of([&] { read_any_mesh(path); }).what()).find("cannot tell the mesh format"), std::string::npos);
+  EXPECT_NE(std::string(error_of([&] { read_any_mesh(path); }).what()).find("cannot tell the mesh format"),
+            std::string::npos);
   std::remove(path.c_str());
   EXPECT_EQ(error_of([] { read_any_mesh("/nonexistent/x.mesh"); }).where(), "/nonexistent/x.mesh");
 }

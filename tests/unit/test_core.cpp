@@ -110,12 +110,17 @@ TEST(ComplexFormat, ErrorsNameTheLine) {
   EXPECT_NE(parse_error_where("hello\n").find("t.gtc:1: not a GeoTet complex"), std::string::npos);
   // Truncated in the middle of the vertices.
   EXPECT_NE(parse_error_where(good.substr(0, good.find("SUBDOMAINS") - 30)).find("truncated"), std::string::npos);
-  EXPECT_NE(parse_error_where("GEOTET-COMPLEX 1\nVERTICES -3\n").find("t.gtc:2: VERTICES count is negative"), std::string::npos);
-  EXPECT_NE(parse_error_where("GEOTET-COMPLEX 1\nVERTICES 1\n0 nan 0\n").find("t.gtc:3: y is 'nan'"), std::string::npos);
-  const std::string bad_index = "GEOTET-COMPLEX 1\nVERTICES 3\n0 0 0\n1 0 0\n0 1 0\nSUBDOMAINS 0\nSURFACES 1\n"
-                                "SURFACE \"s\" KIND horizon PARTS 1\nPART 1 FRONT -1 BACK -1\n0 1 3\nEND\n";
-  EXPECT_NE(parse_error_where(bad_index).find("t.gtc:10: triangle refers to vertex 3, the file has 3"), std::string::npos);
-  EXPECT_NE(parse_error_where(std::string("GEOTET-COMPLEX 1\n\x01\xff\xfe garbage\n")).find("t.gtc:2"), std::string::npos);
+  EXPECT_NE(parse_error_where("GEOTET-COMPLEX 1\nVERTICES -3\n").find("t.gtc:2: VERTICES count is negative"),
+            std::string::npos);
+  EXPECT_NE(parse_error_where("GEOTET-COMPLEX 1\nVERTICES 1\n0 nan 0\n").find("t.gtc:3: y is 'nan'"),
+            std::string::npos);
+  const std::string bad_index =
+      "GEOTET-COMPLEX 1\nVERTICES 3\n0 0 0\n1 0 0\n0 1 0\nSUBDOMAINS 0\nSURFACES 1\n"
+      "SURFACE \"s\" KIND horizon PARTS 1\nPART 1 FRONT -1 BACK -1\n0 1 3\nEND\n";
+  EXPECT_NE(parse_error_where(bad_index).find("t.gtc:10: triangle refers to vertex 3, the file has 3"),
+            std::string::npos);
+  EXPECT_NE(parse_error_where(std::string("GEOTET-COMPLEX 1\n\x01\xff\xfe garbage\n")).find("t.gtc:2"),
+            std::string::npos);
 }
 
 TEST(ComplexFormat, HugeCountIsRejectedBeforeAllocation) {
@@ -197,16 +202,17 @@ TEST(Medit, ErrorsNameTheLine) {
             std::string::npos);
   EXPECT_NE(where("MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 0\n").find("truncated"), std::string::npos);
   EXPECT_NE(where("MeshVersionFormatted 2\nDimension 2\n").find("m.mesh:2"), std::string::npos);
-  EXPECT_NE(where("\x7f" "ELF\x02\x01").find("not a Medit"), std::string::npos);
+  EXPECT_NE(where("\x7f"
+                  "ELF\x02\x01")
+                .find("not a Medit"),
+            std::string::npos);
   EXPECT_NE(where("").find("empty"), std::string::npos);
 }
 
 TEST(AtomicOutput, CommitRenamesAndFailureLeavesTargetUntouched) {
   const std::string dir = ::testing::TempDir();
   const std::string target = dir + "/atomic_target.txt";
-  {
-    std::ofstream(target) << "previous";
-  }
+  { std::ofstream(target) << "previous"; }
   {
     AtomicOutput out(target);
     out.stream() << "half";

@@ -36,8 +36,7 @@ void check_against_standard_map(unsigned seed) {
         expected[key] = value;
         break;
       }
-      default:
-        ASSERT_EQ(flat.erase(key), expected.erase(key) == 1) << "step " << step << ", key " << key;
+      default: ASSERT_EQ(flat.erase(key), expected.erase(key) == 1) << "step " << step << ", key " << key;
     }
     ASSERT_EQ(flat.size(), expected.size()) << "step " << step;
   }

@@ -52,9 +52,9 @@ TEST(SegmentPlanePoint, OnATriangleInACoordinatePlane) {
 
 TEST(SegmentPlanePoint, NothingForParallelSegmentsOrPointsOffTheTriangle) {
   const Point a{0, 0, 1}, b{4, 0, 1}, c{0, 4, 1};
-  EXPECT_FALSE(segment_plane_point(Point{0, 0, 1}, Point{3, 0, 1}, a, b, c));   // in the plane
+  EXPECT_FALSE(segment_plane_point(Point{0, 0, 1}, Point{3, 0, 1}, a, b, c));         // in the plane
   EXPECT_FALSE(segment_plane_point(Point{0, 0, 1}, Point{3, 0, 1 + 1e-9}, a, b, c));  // nearly so
-  EXPECT_FALSE(segment_plane_point(Point{9, 9, 0}, Point{9, 9, 2}, a, b, c));  // crosses the plane far off
+  EXPECT_FALSE(segment_plane_point(Point{9, 9, 0}, Point{9, 9, 2}, a, b, c));         // crosses the plane far off
 }
 
 }  // namespace

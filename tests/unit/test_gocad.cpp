@@ -34,7 +34,8 @@ std::string file_text(const std::string& path) {
   return out.str();
 }
 
-SurfaceComplex read_text(const std::string& text, const std::string& label = "bad.ts", const ReadOptions& options = {}) {
+SurfaceComplex read_text(const std::string& text, const std::string& label = "bad.ts",
+                         const ReadOptions& options = {}) {
   std::istringstream in(text);
   SurfaceComplex complex;
   read_gocad(in, label, complex, options);
@@ -58,11 +59,11 @@ std::string parse_error(const std::string& text, const std::string& label = "bad
   return {};
 }
 
-#define EXPECT_PARSE_ERROR(message, where, word)                          \
-  do {                                                                    \
-    const std::string message_ = (message);                               \
+#define EXPECT_PARSE_ERROR(message, where, word)                             \
+  do {                                                                       \
+    const std::string message_ = (message);                                  \
     EXPECT_EQ(message_.rfind(std::string(where) + ": ", 0), 0u) << message_; \
-    EXPECT_NE(message_.find(word), std::string::npos) << message_;        \
+    EXPECT_NE(message_.find(word), std::string::npos) << message_;           \
   } while (0)
 
 // 1-based number of the first line containing needle.
@@ -104,7 +105,8 @@ std::map<int, double> region_volumes(const SurfaceComplex& c) {
       double six_v = 0;
       for (const Triangle& t : part.triangles) {
         const Point &a = c.vertices[t[0]], &b = c.vertices[t[1]], &d = c.vertices[t[2]];
-        six_v += a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2]) + a[2] * (b[0] * d[1] - b[1] * d[0]);
+        six_v += a[0] * (b[1] * d[2] - b[2] * d[1]) + a[1] * (b[2] * d[0] - b[0] * d[2]) +
+                 a[2] * (b[0] * d[1] - b[1] * d[0]);
       }
       volume[part.sides.back] += six_v / 6;
       volume[part.sides.front] -= six_v / 6;
@@ -129,16 +131,16 @@ Box bounding_box(const SurfaceComplex& c) {
 }
 
 const char* const kSmallTsurf =
-    "GOCAD TSurf 1\n"       // 1
-    "HEADER {\n"            // 2
-    "name: small\n"         // 3
-    "}\n"                   // 4
-    "TFACE\n"               // 5
-    "VRTX 1 0 0 0\n"        // 6
-    "VRTX 2 1 0 0\n"        // 7
-    "VRTX 3 0 1 0\n"        // 8
-    "TRGL 1 2 3\n"          // 9
-    "END\n";                // 10
+    "GOCAD TSurf 1\n"  // 1
+    "HEADER {\n"       // 2
+    "name: small\n"    // 3
+    "}\n"              // 4
+    "TFACE\n"          // 5
+    "VRTX 1 0 0 0\n"   // 6
+    "VRTX 2 1 0 0\n"   // 7
+    "VRTX 3 0 1 0\n"   // 8
+    "TRGL 1 2 3\n"     // 9
+    "END\n";           // 10
 
 }  // namespace
 
@@ -276,8 +278,8 @@ TEST(GocadModel3d, UniverseNameIsCaseInsensitive) {
 }
 
 TEST(GocadModel3d, KeyVertexNotInThePart) {
-  const std::string text =
-      replaced(file_text(kDataDir + "split_tetrahedron.ml"), "TFACE 3  fault cut\n  0 0 0", "TFACE 3  fault cut\n  2 0 0");
+  const std::string text = replaced(file_text(kDataDir + "split_tetrahedron.ml"), "TFACE 3  fault cut\n  0 0 0",
+                                    "TFACE 3  fault cut\n  2 0 0");
   EXPECT_PARSE_ERROR(parse_error(text, "split.ml"), "split.ml:" + std::to_string(line_of(text, "TFACE 3")), "TFACE 3");
 }
 
@@ -319,7 +321,8 @@ TEST(GocadModel3d, RegionListsAnUndefinedTface) {
 }
 
 TEST(GocadModel3d, TfaceOfAMissingTsurf) {
-  const std::string text = replaced(file_text(kDataDir + "split_tetrahedron.ml"), "TFACE 3  fault cut", "TFACE 3  fault cutt");
+  const std::string text =
+      replaced(file_text(kDataDir + "split_tetrahedron.ml"), "TFACE 3  fault cut", "TFACE 3  fault cutt");
   EXPECT_PARSE_ERROR(parse_error(text, "split.ml"), "split.ml:" + std::to_string(line_of(text, "TFACE 3")), "'cutt'");
 }
 
@@ -383,13 +386,17 @@ TEST(GocadErrors, MoreElementsThanTheLimit) {
   options.max_elements = 2;
   EXPECT_PARSE_ERROR(parse_error(kSmallTsurf, "bad.ts", options), "bad.ts:8", "more than 2 vertices");
   options.max_elements = 3;
-  EXPECT_PARSE_ERROR(parse_error(replaced(kSmallTsurf, "TRGL 1 2 3\n", "TRGL 1 2 3\nTRGL 1 2 3\nTRGL 1 2 3\nTRGL 3 2 1\n"),
-                                 "bad.ts", options),
-                     "bad.ts:12", "more than 3 triangles");
+  EXPECT_PARSE_ERROR(
+      parse_error(replaced(kSmallTsurf, "TRGL 1 2 3\n", "TRGL 1 2 3\nTRGL 1 2 3\nTRGL 1 2 3\nTRGL 3 2 1\n"), "bad.ts",
+                  options),
+      "bad.ts:12", "more than 3 triangles");
 }
 
 TEST(GocadErrors, BinaryGarbage) {
-  const std::string garbage("\x7f" "ELF\x02\x01\x01\x00\x00\x00\n\xff\xfe\x00\x10 {\x01", 18);
+  const std::string garbage(
+      "\x7f"
+      "ELF\x02\x01\x01\x00\x00\x00\n\xff\xfe\x00\x10 {\x01",
+      18);
   EXPECT_PARSE_ERROR(parse_error(garbage), "bad.ts:1", "not a GOCAD file");
   // Garbage inside a TSurf: numbers are checked, the unclosed '{' is reported, nothing crashes.
   EXPECT_PARSE_ERROR(parse_error(replaced(kSmallTsurf, "VRTX 2 1 0 0", std::string("VRTX 2 \x01\x00\x02 0 0", 14))),
@@ -401,7 +408,8 @@ TEST(GocadErrors, BadZPositive) {
   EXPECT_PARSE_ERROR(parse_error(replaced(kSmallTsurf, "TFACE\n", "ZPOSITIVE Sideways\nTFACE\n")), "bad.ts:5",
                      "Depth or Elevation");
   // Too late: the vertices before it were already welded in the other axis.
-  EXPECT_PARSE_ERROR(parse_error(replaced(kSmallTsurf, "TRGL", "ZPOSITIVE Depth\nTRGL")), "bad.ts:9", "before the first VRTX");
+  EXPECT_PARSE_ERROR(parse_error(replaced(kSmallTsurf, "TRGL", "ZPOSITIVE Depth\nTRGL")), "bad.ts:9",
+                     "before the first VRTX");
 }
 
 // ---------------------------------------------------------------------------

@@ -164,7 +164,8 @@ TEST(Label, HoleInAHorizonIsALeakNamingIt) {
     const double g[4] = {0, 0.4, 0.6, 1};
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        if (i != 1 || j != 1) add_quad(b, {g[i], g[j], 0.5}, {g[i + 1], g[j], 0.5}, {g[i + 1], g[j + 1], 0.5}, {g[i], g[j + 1], 0.5});
+        if (i != 1 || j != 1)
+          add_quad(b, {g[i], g[j], 0.5}, {g[i + 1], g[j], 0.5}, {g[i + 1], g[j + 1], 0.5}, {g[i], g[j + 1], 0.5});
   }
   // The walls' z=0.5 line must carry the plane's border vertices for a valid complex;
   // here the question is only the leak, which the hole causes whatever the walls do.
@@ -191,7 +192,9 @@ TEST_P(LabelTestdata, SeedsReproduceTheReferencePairsAndVolumes) {
   o.seeds = read_seeds_file(base + ".seeds");
   const LabelResult r = label_subdomains(unlabelled, o);
   // Ids may be numbered differently: compare through names.
-  auto name_of = [](const SurfaceComplex& c, int id) { return id == 0 ? std::string("outside") : c.find_subdomain(id)->name; };
+  auto name_of = [](const SurfaceComplex& c, int id) {
+    return id == 0 ? std::string("outside") : c.find_subdomain(id)->name;
+  };
   const auto want = pairs_by_triangle(reference), got = pairs_by_triangle(unlabelled);
   ASSERT_EQ(want.size(), got.size());
   for (std::size_t i = 0; i < want.size(); ++i) {
@@ -265,7 +268,9 @@ TEST_P(LabelRing, SeedsGiveTheModel3dRegionPairs) {
     for (Part& p : s.parts) p.sides = {};
   unlabelled.subdomains.clear();
   label_subdomains(unlabelled, o);
-  auto name_of = [](const SurfaceComplex& c, int id) { return id == 0 ? std::string("outside") : c.find_subdomain(id)->name; };
+  auto name_of = [](const SurfaceComplex& c, int id) {
+    return id == 0 ? std::string("outside") : c.find_subdomain(id)->name;
+  };
   const auto want = pairs_by_triangle(reference), got = pairs_by_triangle(unlabelled);
   ASSERT_EQ(want.size(), got.size());
   std::size_t differ = 0;

@@ -21,7 +21,8 @@ SurfaceComplex scrambled_sheet(double height) {
   int n = 0;
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j) {
-      for (Triangle t : {Triangle{v[i][j], v[i + 1][j], v[i + 1][j + 1]}, Triangle{v[i][j], v[i + 1][j + 1], v[i][j + 1]}}) {
+      for (Triangle t :
+           {Triangle{v[i][j], v[i + 1][j], v[i + 1][j + 1]}, Triangle{v[i][j], v[i + 1][j + 1], v[i][j + 1]}}) {
         if (n++ % 2) std::swap(t[1], t[2]);
         b.add_triangle(t, static_cast<std::uint32_t>(10 + n));
       }
@@ -79,9 +80,11 @@ TEST(Orient, OutwardForClosedSurfaces) {
   SurfaceComplex c;
   ComplexBuilder b(c);
   b.begin_surface("tet", SurfaceKind::unknown, "");
-  const auto p0 = b.add_vertex({0, 0, 0}), p1 = b.add_vertex({1, 0, 0}), p2 = b.add_vertex({0, 1, 0}), p3 = b.add_vertex({0, 0, 1});
+  const auto p0 = b.add_vertex({0, 0, 0}), p1 = b.add_vertex({1, 0, 0}), p2 = b.add_vertex({0, 1, 0}),
+             p3 = b.add_vertex({0, 0, 1});
   // All four faces inward.
-  for (Triangle t : {Triangle{p0, p1, p2}, Triangle{p0, p3, p1}, Triangle{p0, p2, p3}, Triangle{p1, p3, p2}}) b.add_triangle(t);
+  for (Triangle t : {Triangle{p0, p1, p2}, Triangle{p0, p3, p1}, Triangle{p0, p2, p3}, Triangle{p1, p3, p2}})
+    b.add_triangle(t);
   OrientOptions o;
   o.outward = true;
   const OrientResult r = orient_surfaces(c, o);
@@ -99,8 +102,10 @@ TEST(Orient, MoebiusBandIsRejectedWithItsName) {
   for (int i = 0; i < n; ++i) {
     const double a = 2 * M_PI * i / n, tw = M_PI * i / n;
     const double r = 3, w = 1;
-    inner.push_back(b.add_vertex({(r - w * std::cos(tw)) * std::cos(a), (r - w * std::cos(tw)) * std::sin(a), -w * std::sin(tw)}));
-    outer.push_back(b.add_vertex({(r + w * std::cos(tw)) * std::cos(a), (r + w * std::cos(tw)) * std::sin(a), w * std::sin(tw)}));
+    inner.push_back(
+        b.add_vertex({(r - w * std::cos(tw)) * std::cos(a), (r - w * std::cos(tw)) * std::sin(a), -w * std::sin(tw)}));
+    outer.push_back(
+        b.add_vertex({(r + w * std::cos(tw)) * std::cos(a), (r + w * std::cos(tw)) * std::sin(a), w * std::sin(tw)}));
   }
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;

@@ -2,14 +2,15 @@
 // VTK's Verdict, summaries, requirements, the fidelity check, and the outputs.
 #include <gtest/gtest.h>
 
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
 #include <vtkMeshQuality.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
-#include <vtkCellData.h>
-#include <vtkDataArray.h>
 #include <vtkTetra.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -18,7 +19,6 @@
 #include <map>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "geotet/error.hpp"
 #include "geotet/geometry.hpp"
@@ -124,10 +124,10 @@ SurfaceComplex box_model(int nx, int ny, int nz, int split) {
   for (int s = 1; s <= 2; ++s) {
     const double z0 = s == 1 ? 0 : S, h = s == 1 ? S : Z - S;
     b.begin_part().sides = {0, s};
-    quad({0, 0, z0}, {X, 0, 0}, {0, 0, h});  // y = 0, normal -y
-    quad({X, 0, z0}, {0, Y, 0}, {0, 0, h});  // x = X, normal +x
-    quad({X, Y, z0}, {-X, 0, 0}, {0, 0, h}); // y = Y, normal +y
-    quad({0, Y, z0}, {0, -Y, 0}, {0, 0, h}); // x = 0, normal -x
+    quad({0, 0, z0}, {X, 0, 0}, {0, 0, h});   // y = 0, normal -y
+    quad({X, 0, z0}, {0, Y, 0}, {0, 0, h});   // x = X, normal +x
+    quad({X, Y, z0}, {-X, 0, 0}, {0, 0, h});  // y = Y, normal +y
+    quad({0, Y, z0}, {0, -Y, 0}, {0, 0, h});  // x = 0, normal -x
   }
   c.subdomains.push_back({1, "lower", std::nullopt, std::nullopt});
   c.subdomains.push_back({2, "upper", std::nullopt, std::nullopt});
@@ -184,7 +184,8 @@ TEST(QualityClosedForm, RegularTetrahedron) {
                                  {Metric::mmg_q, 1}});
   // The table's ideal values are the regular tetrahedron's.
   for (const MetricInfo& m : all_metrics())
-    if (!std::isnan(m.ideal) && m.metric != Metric::volume) expect_rel(quality(kRegular)[m.metric], m.ideal, 1e-12, m.name);
+    if (!std::isnan(m.ideal) && m.metric != Metric::volume)
+      expect_rel(quality(kRegular)[m.metric], m.ideal, 1e-12, m.name);
 }
 
 TEST(QualityClosedForm, RightCornerTetrahedron) {
@@ -239,7 +240,8 @@ TEST(QualityClosedForm, InvertedElementKeepsShapeButFlipsSignedMetrics) {
   for (Metric m : {Metric::volume, Metric::b, Metric::b_normalized, Metric::radius_ratio, Metric::mmg_q})
     expect_rel(r[m], -q[m], 1e-12, metric_info(m).name);
   expect_rel(r[Metric::skew], 2 - q[Metric::skew], 1e-12, "skew");
-  for (Metric m : {Metric::aspect_ratio, Metric::orthogonality, Metric::min_dihedral, Metric::max_dihedral, Metric::radius_edge})
+  for (Metric m :
+       {Metric::aspect_ratio, Metric::orthogonality, Metric::min_dihedral, Metric::max_dihedral, Metric::radius_edge})
     expect_rel(r[m], q[m], 1e-12, metric_info(m).name);
 }
 
@@ -287,7 +289,8 @@ vtkNew<vtkTetra> vtk_tetra(const Tet& t) {
 // The six dihedral angles (edges 01 02 03 12 13 23) by projecting the two
 // other vertices onto the plane normal to the edge: independent of tet_quality.
 std::array<double, 6> edge_dihedrals(const Tet& t) {
-  static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2}, {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
+  static constexpr int kEdges[6][4] = {{0, 1, 2, 3}, {0, 2, 1, 3}, {0, 3, 1, 2},
+                                       {1, 2, 0, 3}, {1, 3, 0, 2}, {2, 3, 0, 1}};
   std::array<double, 6> out{};
   for (int e = 0; e < 6; ++e) {
     const auto& k = kEdges[e];
@@ -337,8 +340,10 @@ TEST(QualityVtk, AgreesWithVerdictOnRandomTetrahedra) {
     worst_rr = std::max(worst_rr, rel(q[Metric::radius_ratio], 1 / vtkMeshQuality::TetRadiusRatio(vtk_tetra(t))));
     worst_edge = std::max(worst_edge, rel(q[Metric::aspect_ratio], vtkMeshQuality::TetEdgeRatio(vtk_tetra(t))));
     const auto d = edge_dihedrals(t);
-    worst_independent = std::max(worst_independent, rel(q[Metric::min_dihedral], *std::min_element(d.begin(), d.end())));
-    worst_independent = std::max(worst_independent, rel(q[Metric::max_dihedral], *std::max_element(d.begin(), d.end())));
+    worst_independent =
+        std::max(worst_independent, rel(q[Metric::min_dihedral], *std::min_element(d.begin(), d.end())));
+    worst_independent =
+        std::max(worst_independent, rel(q[Metric::max_dihedral], *std::max_element(d.begin(), d.end())));
     const double formula = std::min({d[0], 180 - d[1], d[3], d[2], 180 - d[4], d[5]});
     worst_formula = std::max(worst_formula, rel(vtk_angle, formula));
     if (q[Metric::min_dihedral] + q[Metric::max_dihedral] <= 180) {
@@ -504,9 +509,11 @@ TEST(QualitySummary, NegativeAndZeroVolumesAreCountedAndFail) {
   EXPECT_FALSE(r.bad[1].negative);
   collect_failures(r);
   ASSERT_EQ(r.failures.size(), 2u);
-  EXPECT_NE(r.failures[0].find("2 tetrahedra with negative volume; first: 2 (subdomain 1), 5 (subdomain 3)"), std::string::npos)
+  EXPECT_NE(r.failures[0].find("2 tetrahedra with negative volume; first: 2 (subdomain 1), 5 (subdomain 3)"),
+            std::string::npos)
       << r.failures[0];
-  EXPECT_NE(r.failures[1].find("1 tetrahedra with zero volume; first: 3 (subdomain 2)"), std::string::npos) << r.failures[1];
+  EXPECT_NE(r.failures[1].find("1 tetrahedra with zero volume; first: 3 (subdomain 2)"), std::string::npos)
+      << r.failures[1];
 
   QualityReport good = compute_quality(tets_mesh({kCorner}, {}));
   collect_failures(good);
@@ -547,8 +554,10 @@ TEST(QualityStructure, CountsWhatConvertersNeed) {
   EXPECT_TRUE(r.failures.empty()) << "reported, not a failure";
   std::ostringstream holed_text;
   write_quality_text(holed_text, r);
-  EXPECT_NE(holed_text.str().find("1 boundary and interface faces with no triangle (their surfaces' face groups have holes"),
-            std::string::npos) << holed_text.str();
+  EXPECT_NE(
+      holed_text.str().find("1 boundary and interface faces with no triangle (their surfaces' face groups have holes"),
+      std::string::npos)
+      << holed_text.str();
 
   TetMesh one_stratum = holed;  // one subdomain: that face is inside it and needs none
   one_stratum.tetrahedron_refs = {1, 1};
@@ -632,9 +641,10 @@ TEST(QualityRequirements, ParsesTheForms) {
 }
 
 TEST(QualityRequirements, MalformedIsAUsageError) {
-  for (const char* bad : {"min_dihedral", "min_dihedral=>10", "min_dihedral>=abc", "min_dihedral>=", "foo>1",
-                          "skew.p101<1", "skew.p-1<1", "skew.pfoo<1", "skew.p5x<1", "negative_volumes.max==0", ":skew<1", "min_dihedral>=inf", "min_dihedral=10",
-                          ">=10", "skew<0.9x", "min_dihedral>=10>=2"}) {
+  for (const char* bad :
+       {"min_dihedral", "min_dihedral=>10", "min_dihedral>=abc", "min_dihedral>=", "foo>1", "skew.p101<1", "skew.p-1<1",
+        "skew.pfoo<1", "skew.p5x<1", "negative_volumes.max==0", ":skew<1", "min_dihedral>=inf", "min_dihedral=10",
+        ">=10", "skew<0.9x", "min_dihedral>=10>=2"}) {
     std::string message;
     EXPECT_EQ(error_status([&] { parse_requirement(bad); }, &message), kExitFailure) << bad;
     EXPECT_NE(message.find("expected"), std::string::npos) << bad << ": " << message;
@@ -647,10 +657,10 @@ TEST(QualityRequirements, EvaluatesOnWholeMeshAndSubdomains) {
   TetMesh mesh = tets_mesh({kRegular, kCorner, kSliver}, {1, 1, 2});
   mesh.subdomain_names[2] = "sandstone";
   QualityReport r = compute_quality(mesh);
-  const auto results = evaluate(parse_requirements({"min_dihedral>=10", "1:min_dihedral>=10", "sandstone:min_dihedral>=10",
-                                                    "skew.median<0.6", "negative_volumes==0", "tetrahedra==3",
-                                                    "sandstone:tetrahedra>=2"}),
-                                r);
+  const auto results = evaluate(
+      parse_requirements({"min_dihedral>=10", "1:min_dihedral>=10", "sandstone:min_dihedral>=10", "skew.median<0.6",
+                          "negative_volumes==0", "tetrahedra==3", "sandstone:tetrahedra>=2"}),
+      r);
   ASSERT_EQ(results.size(), 7u);
   EXPECT_FALSE(results[0].passed);  // the sliver
   EXPECT_NEAR(results[0].value, std::acos(1 / (1 + kH * kH)) * kDeg, 1e-9);
@@ -692,9 +702,9 @@ TEST(QualityRequirements, AnyPercentile) {
                                 r);
   // p0 was not computed: no value, so the requirement fails rather than passing unseen.
   ASSERT_EQ(results.size(), 4u);
-  EXPECT_TRUE(results[0].passed) << results[0].message;   // the sliver is the lowest tenth
-  EXPECT_TRUE(results[1].passed) << results[1].message;   // nearest rank 10 of 10: the regular one
-  EXPECT_TRUE(results[2].passed) << results[2].message;   // subdomain 1 has no sliver
+  EXPECT_TRUE(results[0].passed) << results[0].message;  // the sliver is the lowest tenth
+  EXPECT_TRUE(results[1].passed) << results[1].message;  // nearest rank 10 of 10: the regular one
+  EXPECT_TRUE(results[2].passed) << results[2].message;  // subdomain 1 has no sliver
   EXPECT_FALSE(results[3].passed);
   EXPECT_NE(results[0].message.find("radius_ratio p10 is"), std::string::npos) << results[0].message;
   EXPECT_NEAR(r.whole[Metric::radius_ratio].percentile(95), 1.0, 1e-12);

@@ -69,8 +69,8 @@ void expect_parse_error(const std::function<void()>& read, const std::string& wh
   }
 }
 
-void expect_content_error(const std::string& content, ModelFormat format, const std::string& where, const std::string& word,
-                          const ReadOptions& options = {}) {
+void expect_content_error(const std::string& content, ModelFormat format, const std::string& where,
+                          const std::string& word, const ReadOptions& options = {}) {
   SCOPED_TRACE(content.substr(0, 200));
   expect_parse_error([&] { read_content(content, format, options); }, where, word);
 }
@@ -144,7 +144,8 @@ TEST(ReaderOff, HeaderVariantsColorsAndNormals) {
   const std::vector<std::string> files = {
       "COFF 4 2 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n1 1 0 0 0 255 255\n0 1 0 1 1 1 1\n3 0 1 2 255 0 0\n3 0 2 3\n",
       "NOFF\n4 2 5\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n3 0 2 3 0.5 0.5 0.5 1\n",
-      "CNOFF\n# counts on their own line\n4 2\n0 0 0 0 0 1 1 0 0\n1 0 0 0 0 1 1 0 0\n1 1 0 0 0 1 1 0 0\n0 1 0 0 0 1 1 0 0\n"
+      "CNOFF\n# counts on their own line\n4 2\n0 0 0 0 0 1 1 0 0\n1 0 0 0 0 1 1 0 0\n1 1 0 0 0 1 1 0 0\n0 1 0 0 0 1 1 "
+      "0 0\n"
       "3 0 1 2\n3 0 2 3\n",
   };
   for (const std::string& file : files) {
@@ -177,13 +178,16 @@ TEST(ReaderOff, MalformedFiles) {
   expect_content_error("OFF\n3 1 0\n" + triangle_vertices + "4 0 1 2\n", ModelFormat::off, "model.off:6", "lists 3");
   expect_content_error("OFF\n3 1 0\n" + triangle_vertices + "99999999999999999999 0 1 2\n", ModelFormat::off,
                        "model.off:6", "out of range");
-  expect_content_error(raw("\x7f" "ELF\x01\x02\x03\x00\x00garbage"), ModelFormat::off, "model.off:1", "not an OFF file");
+  expect_content_error(raw("\x7f"
+                           "ELF\x01\x02\x03\x00\x00garbage"),
+                       ModelFormat::off, "model.off:1", "not an OFF file");
   expect_content_error("OFF BINARY\n", ModelFormat::off, "model.off:1", "binary OFF");
   expect_content_error("OFF\n", ModelFormat::off, "model.off:1", "truncated");
   expect_content_error("OFF\n3 0 0\n" + triangle_vertices, ModelFormat::off, "model.off:5", "no faces");
   ReadOptions small;
   small.max_elements = 2;
-  expect_content_error("OFF\n3 1 0\n" + triangle_vertices + "3 0 1 2\n", ModelFormat::off, "model.off:2", "limit", small);
+  expect_content_error("OFF\n3 1 0\n" + triangle_vertices + "3 0 1 2\n", ModelFormat::off, "model.off:2", "limit",
+                       small);
   // The dispatcher and the reader both refuse an empty file.
   expect_content_error("", ModelFormat::off, "model.off", "empty");
   SurfaceComplex complex;
@@ -238,7 +242,8 @@ TEST(ReaderObj, MalformedFiles) {
   expect_content_error("v 0 0 0\nv 1 inf 0\n", ModelFormat::obj, "model.obj:2", "finite");
   expect_content_error("v 0 0\n", ModelFormat::obj, "model.obj:1", "three coordinates");
   expect_content_error(square, ModelFormat::obj, "model.obj:4", "no faces");
-  expect_content_error(square + "\x01\x02\x03\xff\xfe garbage\n", ModelFormat::obj, "model.obj:5", "unknown OBJ statement");
+  expect_content_error(square + "\x01\x02\x03\xff\xfe garbage\n", ModelFormat::obj, "model.obj:5",
+                       "unknown OBJ statement");
   ReadOptions small;
   small.max_elements = 3;
   expect_content_error(square + "f 1 2 3\n", ModelFormat::obj, "model.obj:4", "limit", small);
@@ -311,16 +316,18 @@ TEST(ReaderStl, MalformedFiles) {
   expect_content_error(binary_stl("binary", 0, {}).str(), ModelFormat::stl, "model.stl", "no faces");
   expect_content_error("\x01\x02garbage", ModelFormat::stl, "model.stl: byte 0", "needs 84 bytes");
 
-  const std::string facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n";
+  const std::string facet =
+      "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n";
   expect_content_error("solid s\n" + facet, ModelFormat::stl, "model.stl:8", "truncated");
   expect_content_error("solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n", ModelFormat::stl, "model.stl:4",
                        "truncated");
   expect_content_error("solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 nan 0\n", ModelFormat::stl, "model.stl:4",
                        "finite");
-  expect_content_error("solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n", ModelFormat::stl,
-                       "model.stl:6", "at least 3");
+  expect_content_error("solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n",
+                       ModelFormat::stl, "model.stl:6", "at least 3");
   expect_content_error("solid s\nfacet normal 0 0 1\nvertex 0 0 0\n", ModelFormat::stl, "model.stl:3", "outer loop");
-  expect_content_error("solid s\n" + facet + "endsolid s\ngarbage\n", ModelFormat::stl, "model.stl:10", "expected 'solid");
+  expect_content_error("solid s\n" + facet + "endsolid s\ngarbage\n", ModelFormat::stl, "model.stl:10",
+                       "expected 'solid");
   expect_content_error("solid s\nendsolid s\n", ModelFormat::stl, "model.stl:2", "no faces");
 }
 
@@ -351,12 +358,15 @@ std::string binary_ply(bool big_endian, std::uint32_t vertex_count = 4, std::int
   Bytes bytes(big_endian);
   bytes.text("ply\r\nformat ")
       .text(big_endian ? "binary_big_endian" : "binary_little_endian")
-      .text(" 1.0\ncomment extra stuff\nobj_info none\n"
-            "element face 1\nproperty uchar flags\nproperty list uchar int vertex_indices\nproperty float quality\n"
-            "element material 2\nproperty list ushort double weights\nproperty short id\n"
-            "element vertex " + std::to_string(vertex_count) + "\n"
-            "property float x\nproperty double y\nproperty uchar red\nproperty int z\n"
-            "end_header\n");
+      .text(
+          " 1.0\ncomment extra stuff\nobj_info none\n"
+          "element face 1\nproperty uchar flags\nproperty list uchar int vertex_indices\nproperty float quality\n"
+          "element material 2\nproperty list ushort double weights\nproperty short id\n"
+          "element vertex " +
+          std::to_string(vertex_count) +
+          "\n"
+          "property float x\nproperty double y\nproperty uchar red\nproperty int z\n"
+          "end_header\n");
   bytes.put(std::uint8_t{7}).put(std::uint8_t{4});
   for (std::int32_t i : {0, 1, 2, last_index}) bytes.put(i);
   bytes.put(0.5f);
@@ -379,8 +389,9 @@ TEST(ReaderPly, BinaryBothByteOrders) {
 }
 
 TEST(ReaderPly, MalformedFiles) {
-  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                             "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n";
   expect_content_error(header + vertices + "3 0 1 3\n", ModelFormat::ply, "model.ply:13",
                        "face refers to vertex 3, the file has 3 (indices start at 0)");
@@ -400,9 +411,10 @@ TEST(ReaderPly, MalformedFiles) {
                        "model.ply:3", "no scalar property 'y'");
   expect_content_error("ply\nformat ascii 1.0\nelement edge 0\nend_header\n", ModelFormat::ply, "model.ply:4",
                        "no 'vertex' element");
-  expect_content_error("ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
-                       "element face 0\nproperty int vertex_indices\nend_header\n",
-                       ModelFormat::ply, "model.ply:7", "no list property");
+  expect_content_error(
+      "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 0\nproperty int vertex_indices\nend_header\n",
+      ModelFormat::ply, "model.ply:7", "no list property");
   expect_content_error(raw("\x89PNG\r\n\x1a\n\x00\x00"), ModelFormat::ply, "model.ply:1", "not a PLY file");
   ReadOptions small;
   small.max_elements = 2;
@@ -499,7 +511,9 @@ std::string ascii_vtp(const std::string& offset = "4") {
          "<PolyData>\n<Piece NumberOfPoints=\"4\" NumberOfPolys=\"1\">\n<Points>\n"
          "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0 1 1 0 0 1 0</DataArray>\n"
          "</Points>\n<Polys>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">0 1 2 3</DataArray>\n"
-         "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">" + offset + "</DataArray>\n"
+         "<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">" +
+         offset +
+         "</DataArray>\n"
          "</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
 }
 
@@ -517,11 +531,12 @@ TEST(ReaderVtk, MalformedFilesAreParseErrorsAndVtkStaysQuiet) {
   const std::string legacy_triangle = legacy_head + "DATASET POLYDATA\nPOINTS 3 float\n0 0 0 1 0 0 0 1 0\n";
 
   testing::internal::CaptureStderr();
-  expect_content_error("<?xml version=\"1.0\"?>\n\x01\x02 garbage", ModelFormat::vtp, "model.vtp", "VTK cannot read the file");
+  expect_content_error("<?xml version=\"1.0\"?>\n\x01\x02 garbage", ModelFormat::vtp, "model.vtp",
+                       "VTK cannot read the file");
   expect_content_error(vtp.substr(0, 600), ModelFormat::vtp, "model.vtp", "unclosed token");
   expect_content_error(vtp.substr(0, vtp.size() - 200), ModelFormat::vtp, "model.vtp", "VTK cannot read");
-  expect_content_error(legacy_head + "DATASET UNSTRUCTURED_GRID\nPOINTS 0 float\n", ModelFormat::vtk_legacy, "model.vtk",
-                       "POLYDATA");
+  expect_content_error(legacy_head + "DATASET UNSTRUCTURED_GRID\nPOINTS 0 float\n", ModelFormat::vtk_legacy,
+                       "model.vtk", "POLYDATA");
   expect_content_error(legacy_triangle + "POLYGONS 1 4\n3 0 1 9\n", ModelFormat::vtk_legacy, "model.vtk: cell 0",
                        "face refers to vertex 9, the file has 3 (indices start at 0)");
   expect_content_error(legacy_triangle + "POLYGONS 1 3\n2 0 1\n", ModelFormat::vtk_legacy, "model.vtk: cell 0",
@@ -544,7 +559,8 @@ TEST(ReaderVtk, MalformedFilesAreParseErrorsAndVtkStaysQuiet) {
   many_blocks.replace(many_blocks.find("_AQAAAA"), 7, "_/////w");
   expect_content_error(many_blocks, ModelFormat::vtp, "model.vtp:8", "'SurfaceIDs' declares 4294967295 blocks");
   // VTK sizes the connectivity by the last cell offset before reading it.
-  expect_content_error(ascii_vtp("2000000000"), ModelFormat::vtp, "model.vtp:10", "Polys connectivity count 2000000000");
+  expect_content_error(ascii_vtp("2000000000"), ModelFormat::vtp, "model.vtp:10",
+                       "Polys connectivity count 2000000000");
   expect_content_error(legacy_head + "DATASET POLYDATA\nPOINTS 100000000 float\n0 0 0\n", ModelFormat::vtk_legacy,
                        "model.vtk:5", "more than a file of");
   expect_content_error(legacy_triangle + "POLYGONS 1 4\n3 0 x 2\n", ModelFormat::vtk_legacy, "model.vtk:8",

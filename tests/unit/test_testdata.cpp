@@ -110,7 +110,8 @@ std::map<Edge, int> edge_use(const SurfaceComplex& c) {
   for (const auto& s : c.surfaces)
     for (const auto& p : s.parts)
       for (const Triangle& t : p.triangles)
-        for (int i = 0; i < 3; ++i) ++use[edge(t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>((i + 1) % 3)])];
+        for (int i = 0; i < 3; ++i)
+          ++use[edge(t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>((i + 1) % 3)])];
   return use;
 }
 
@@ -271,7 +272,8 @@ std::set<std::uint32_t> vertices_of(const geotet::Surface& s) {
 int t_junction_vertices(const SurfaceComplex& c, const std::string& a, const std::string& b) {
   std::set<Edge> edges;
   for (const Triangle& t : triangles_of(surface(c, b)))
-    for (int i = 0; i < 3; ++i) edges.insert(edge(t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>((i + 1) % 3)]));
+    for (int i = 0; i < 3; ++i)
+      edges.insert(edge(t[static_cast<std::size_t>(i)], t[static_cast<std::size_t>((i + 1) % 3)]));
   int n = 0;
   for (std::uint32_t v : vertices_of(surface(c, a)))
     for (const Edge& e : edges) {
@@ -433,7 +435,8 @@ TEST(TestdataValid, SeedsLieInsideTheirStratum) {
       ASSERT_GT(id, 0) << stratum;
       for (const auto& [other, tris] : boundary)
         EXPECT_NEAR(winding_number(c, tris, p), other == id ? 1.0 : 0.0, 1e-6)
-            << "seed of " << stratum << " at (" << p[0] << ", " << p[1] << ", " << p[2] << ") against stratum " << other;
+            << "seed of " << stratum << " at (" << p[0] << ", " << p[1] << ", " << p[2] << ") against stratum "
+            << other;
     };
     std::map<std::string, int> pieces;
     for (const auto& [stratum, v] : read_table(name + ".seeds")) {
@@ -461,8 +464,9 @@ TEST(TestdataValid, ModelsHaveTheDescribedSurfaces) {
     return out;
   };
   using Parts = std::map<std::string, std::size_t>;
-  EXPECT_EQ(parts(model("layercake")),
-            (Parts{{"h1", 1}, {"h2", 1}, {"bottom", 1}, {"top", 1}, {"west", 3}, {"east", 3}, {"south", 3}, {"north", 3}}));
+  EXPECT_EQ(
+      parts(model("layercake")),
+      (Parts{{"h1", 1}, {"h2", 1}, {"bottom", 1}, {"top", 1}, {"west", 3}, {"east", 3}, {"south", 3}, {"north", 3}}));
   EXPECT_EQ(parts(model("faulted")), (Parts{{"h1", 2},
                                             {"h2", 2},
                                             {"h3", 2},
@@ -474,8 +478,9 @@ TEST(TestdataValid, ModelsHaveTheDescribedSurfaces) {
                                             {"east", 5},
                                             {"south", 9},
                                             {"north", 9}}));
-  EXPECT_EQ(parts(model("lens")),
-            (Parts{{"h1", 1}, {"lens", 1}, {"bottom", 1}, {"top", 1}, {"west", 2}, {"east", 2}, {"south", 2}, {"north", 2}}));
+  EXPECT_EQ(
+      parts(model("lens")),
+      (Parts{{"h1", 1}, {"lens", 1}, {"bottom", 1}, {"top", 1}, {"west", 2}, {"east", 2}, {"south", 2}, {"north", 2}}));
   EXPECT_EQ(parts(model("hardcorner")), (Parts{{"h1", 3},
                                                {"h2", 3},
                                                {"bottom", 3},
@@ -619,7 +624,8 @@ TEST(TestdataBroken, HoleInH1) {
 TEST(TestdataBroken, H2SelfIntersects) {
   const SurfaceComplex& c = model("broken_selfintersect");
   EXPECT_TRUE(CGAL::Polygon_mesh_processing::does_self_intersect(surface_mesh(c, surface(c, "h2"))));
-  EXPECT_FALSE(CGAL::Polygon_mesh_processing::does_self_intersect(surface_mesh(model("layercake"), surface(model("layercake"), "h2"))));
+  EXPECT_FALSE(CGAL::Polygon_mesh_processing::does_self_intersect(
+      surface_mesh(model("layercake"), surface(model("layercake"), "h2"))));
   EXPECT_EQ(contact_pairs(improper_contacts(c)), (std::set<std::pair<std::string, std::string>>{{"h2", "h2"}}));
   EXPECT_TRUE(all_free_edges(c).empty());
 }

@@ -365,7 +365,7 @@ TEST(ValidateChecks, NearGapBetweenBorders) {
     m.surface("east").square(1 + gap, 0, 0);
     return m;
   };
-  const ValidationReport r = pair(1e-6).validate();  // tolerance 1e-4 of a diagonal of about 2.2
+  const ValidationReport r = pair(1e-6).validate();        // tolerance 1e-4 of a diagonal of about 2.2
   expect_only(r, {Check::near_gap, Check::close_curves});  // the unwelded borders also run side by side
   ASSERT_EQ(count(r, Check::near_gap), 4u);  // two border vertices of each, within the tolerance of the other
   ASSERT_EQ(r.gaps.size(), 2u);
@@ -579,8 +579,10 @@ TEST(ValidateRealData, ClaudiusFaultCrossesTheHorizons) {
     EXPECT_GT(s.length, 0);
   }
   const std::map<std::pair<std::string, std::string>, std::size_t> expected{
-      {{"Claudius_surfaces_0", "Claudius_surfaces_3"}, 303}, {{"Claudius_surfaces_1", "Claudius_surfaces_3"}, 307},
-      {{"Claudius_surfaces_2", "Claudius_surfaces_3"}, 316}, {{"Claudius_surfaces_3", "Claudius_surfaces_4"}, 529},
+      {{"Claudius_surfaces_0", "Claudius_surfaces_3"}, 303},
+      {{"Claudius_surfaces_1", "Claudius_surfaces_3"}, 307},
+      {{"Claudius_surfaces_2", "Claudius_surfaces_3"}, 316},
+      {{"Claudius_surfaces_3", "Claudius_surfaces_4"}, 529},
       {{"Claudius_surfaces_4", "SmallFault"}, 80}};
   EXPECT_EQ(pairs, expected);
 }

@@ -21,11 +21,11 @@ int main(int argc, char** argv) {
   bool dry_run = false;
   geotet::ConformOptions options;
   app.add_option("-o,--output", output, "Output complex (.gtc; '-': standard output)")->default_val("-");
-  auto* box_option = app.add_option("--box", box_text,
-                                    "The model box: XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX, or 'auto' (the surfaces' bounding box)")
-                         ->type_name("BOX");
-  app.add_option("--box-surface", box_surface,
-                 "The model box as a closed axis-aligned box surface in any input format")
+  auto* box_option =
+      app.add_option("--box", box_text,
+                     "The model box: XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX, or 'auto' (the surfaces' bounding box)")
+          ->type_name("BOX");
+  app.add_option("--box-surface", box_surface, "The model box as a closed axis-aligned box surface in any input format")
       ->type_name("FILE")
       ->excludes(box_option);
   app.add_option("--top", options.top,
@@ -41,8 +41,7 @@ int main(int argc, char** argv) {
   add_distance("--trim", options.trim,
                "Remove pieces that dangle past a surface they cross by less than D (default: 1 percent of the box "
                "diagonal; 0: only the extension's own overshoot)");
-  add_distance("--snap", options.snap,
-               "Weld vertices closer than D (default: a millionth of the box diagonal)");
+  add_distance("--snap", options.snap, "Weld vertices closer than D (default: a millionth of the box diagonal)");
   add_distance("--min-cell", options.min_cell,
                "Merge cells of a smaller volume than V into a neighbour (default: the trim distance cubed; 0: keep "
                "every cell)",

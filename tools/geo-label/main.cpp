@@ -16,8 +16,11 @@ int main(int argc, char** argv) {
   std::vector<std::string> seeds;
   std::string seeds_file;
   geotet::LabelOptions options;
-  tool.app().add_option("-o,--output", output, "Output labelled complex (.gtc; '-': standard output)")->default_val("-");
-  tool.app().add_option("--seed", seeds, "NAME=X,Y,Z: a point inside stratum NAME (repeatable; one per piece of a stratum)")
+  tool.app()
+      .add_option("-o,--output", output, "Output labelled complex (.gtc; '-': standard output)")
+      ->default_val("-");
+  tool.app()
+      .add_option("--seed", seeds, "NAME=X,Y,Z: a point inside stratum NAME (repeatable; one per piece of a stratum)")
       ->allow_extra_args(false);
   tool.app().add_option("--seeds", seeds_file, "File of seeds, one 'name x y z' a line");
   tool.app().add_flag("--auto-name", options.auto_name, "Name cells that have no seed (cell_N) instead of failing");

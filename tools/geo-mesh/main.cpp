@@ -43,10 +43,14 @@ double parse_memory(const std::string& text) {
   const double v = std::strtod(text.c_str(), &end);
   const std::string unit(end);
   double scale = 0;
-  if (unit.empty() || unit == "M" || unit == "m") scale = 1024.0 * 1024;
-  else if (unit == "K" || unit == "k") scale = 1024.0;
-  else if (unit == "G" || unit == "g") scale = 1024.0 * 1024 * 1024;
-  else if (unit == "T" || unit == "t") scale = 1024.0 * 1024 * 1024 * 1024;
+  if (unit.empty() || unit == "M" || unit == "m")
+    scale = 1024.0 * 1024;
+  else if (unit == "K" || unit == "k")
+    scale = 1024.0;
+  else if (unit == "G" || unit == "g")
+    scale = 1024.0 * 1024 * 1024;
+  else if (unit == "T" || unit == "t")
+    scale = 1024.0 * 1024 * 1024 * 1024;
   if (text.empty() || end == text.c_str() || scale == 0 || !std::isfinite(v) || v < 0)
     throw geotet::Error("--max-memory", "expected a size such as 4G, 512M or 0 (none), got '" + text + "'");
   return v * scale;
@@ -61,7 +65,8 @@ std::string fixed(double v, int digits) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  geotet::Tool tool("geo-mesh", "Mesh a labelled surface complex into tetrahedra (CGAL Mesh_3), keeping every stratum.");
+  geotet::Tool tool("geo-mesh",
+                    "Mesh a labelled surface complex into tetrahedra (CGAL Mesh_3), keeping every stratum.");
   geotet::ModelInputOptions input;
   input.add_to(tool.app(), "Labelled surface complex (.gtc from geo-label, or a GOCAD Model3d with regions)");
   std::string output = "-";
@@ -78,9 +83,11 @@ int main(int argc, char** argv) {
   repeatable(app.add_option("--cell-size", cell_sizes, "SIZE for every stratum, or NAME=SIZE for one (repeatable)"));
   repeatable(app.add_option("--facet-size", facet_sizes,
                             "SIZE of surface triangles, or NAME=SIZE for one surface (repeatable)"));
-  repeatable(app.add_option("--facet-distance", facet_distances,
-                            "Largest distance of surface triangles to the input, or NAME=DIST for one surface (repeatable)"));
-  app.add_option("--facet-angle", o.facet_angle, "Smallest surface triangle angle, degrees")->default_val(o.facet_angle);
+  repeatable(
+      app.add_option("--facet-distance", facet_distances,
+                     "Largest distance of surface triangles to the input, or NAME=DIST for one surface (repeatable)"));
+  app.add_option("--facet-angle", o.facet_angle, "Smallest surface triangle angle, degrees")
+      ->default_val(o.facet_angle);
   app.add_option("--edge-size", edge_size, "Size along the protected feature curves");
   app.add_option("--edge-min-size", edge_min_size, "Smallest protecting-ball radius on the curves (0: none)");
   app.add_option("--radius-edge", o.radius_edge, "Largest circumradius / shortest edge of a tetrahedron")
@@ -93,8 +100,10 @@ int main(int argc, char** argv) {
       ->default_val(o.feature_angle);
   app.add_flag("--odt", o.odt.enabled, "Run CGAL's ODT smoother");
   app.add_flag("--lloyd", o.lloyd.enabled, "Run CGAL's Lloyd smoother");
-  app.add_flag("--perturb,!--no-perturb", o.perturb.enabled, "Run (or not) CGAL's sliver perturber (default off: slow, and our sliver removal does better)");
-  app.add_flag("--exude,!--no-exude", o.exude.enabled, "Run (or not) the sliver exuder (default on; with several threads only when --exude-time is given)");
+  app.add_flag("--perturb,!--no-perturb", o.perturb.enabled,
+               "Run (or not) CGAL's sliver perturber (default off: slow, and our sliver removal does better)");
+  app.add_flag("--exude,!--no-exude", o.exude.enabled,
+               "Run (or not) the sliver exuder (default on; with several threads only when --exude-time is given)");
   app.add_flag("--improve,!--no-improve", o.improve,
                "Run (or not) our mesh improvement after CGAL's optimisers: the bulk's flips and smoothing, then the "
                "sliver removal (default on)");
@@ -106,15 +115,18 @@ int main(int argc, char** argv) {
       ->default_val(o.improvement.max_angle);
   app.add_option("--improve-passes", o.improvement.max_passes, "Most sliver-removal passes")
       ->default_val(o.improvement.max_passes);
-  app.add_option("--smooth", o.improvement.smoothing_sweeps,
-                 "Sweeps of the bulk smoothing (every vertex towards its ODT point, within its surface or curve; 0: none)")
+  app.add_option(
+         "--smooth", o.improvement.smoothing_sweeps,
+         "Sweeps of the bulk smoothing (every vertex towards its ODT point, within its surface or curve; 0: none)")
       ->default_val(o.improvement.smoothing_sweeps);
   app.add_flag("--paper", paper, "The paper's optimisers: ODT, Lloyd, perturb and exude");
   app.add_option("--odt-time", o.odt.time_limit, "ODT time limit, seconds (0: none)")->default_val(o.odt.time_limit);
-  app.add_option("--lloyd-time", o.lloyd.time_limit, "Lloyd time limit, seconds (0: none)")->default_val(o.lloyd.time_limit);
+  app.add_option("--lloyd-time", o.lloyd.time_limit, "Lloyd time limit, seconds (0: none)")
+      ->default_val(o.lloyd.time_limit);
   app.add_option("--perturb-time", o.perturb.time_limit, "Perturber time limit, seconds (0: none)")
       ->default_val(o.perturb.time_limit);
-  app.add_option("--exude-time", o.exude.time_limit, "Exuder time limit, seconds (0: none)")->default_val(o.exude.time_limit);
+  app.add_option("--exude-time", o.exude.time_limit, "Exuder time limit, seconds (0: none)")
+      ->default_val(o.exude.time_limit);
   app.add_option("--odt-iterations", o.odt.max_iterations, "Most ODT iterations")->default_val(o.odt.max_iterations);
   app.add_option("--lloyd-iterations", o.lloyd.max_iterations, "Most Lloyd iterations")
       ->default_val(o.lloyd.max_iterations);
@@ -126,9 +138,12 @@ int main(int argc, char** argv) {
       ->default_val(o.exude.max_iterations);
   app.add_option("--perturb-bound", o.perturb.sliver_bound, "Perturber's target dihedral angle, degrees (0: CGAL's 12)")
       ->default_val(o.perturb.sliver_bound);
-  app.add_option("--exude-bound", o.exude.sliver_bound, "Exuder works on tetrahedra below this dihedral angle, degrees (0: all, slow)")
+  app.add_option("--exude-bound", o.exude.sliver_bound,
+                 "Exuder works on tetrahedra below this dihedral angle, degrees (0: all, slow)")
       ->default_val(o.exude.sliver_bound);
-  app.add_option("--threads", o.threads, "Threads (0: all cores; 1: sequential, the same output every run; two are about 1.9x faster than one, their output differs run to run)")
+  app.add_option("--threads", o.threads,
+                 "Threads (0: all cores; 1: sequential, the same output every run; two are about 1.9x faster than one, "
+                 "their output differs run to run)")
       ->default_val(o.threads);
   app.add_option("--max-vertices", o.max_vertices, "Stop (and write nothing) past this many vertices (0: no limit)")
       ->check(geotet::cli::count_at_least(0))
@@ -139,14 +154,16 @@ int main(int argc, char** argv) {
       ->check(geotet::cli::number_in(0, 1e6))
       ->default_val(o.vertex_budget);
   std::vector<std::string> time_limits;
-  repeatable(app.add_option("--time-limit", time_limits,
-                            "Stop (and write nothing) after SECONDS for the whole run, or PHASE=SECONDS for the "
-                            "protection, refinement or improve phase (0: none; default: none, protection=300; repeatable)"));
+  repeatable(
+      app.add_option("--time-limit", time_limits,
+                     "Stop (and write nothing) after SECONDS for the whole run, or PHASE=SECONDS for the "
+                     "protection, refinement or improve phase (0: none; default: none, protection=300; repeatable)"));
   std::string max_memory;
   app.add_option("--max-memory", max_memory,
                  "Stop (and write nothing) when memory use passes SIZE (4G, 512M; 0: none; default: three quarters of "
                  "the machine's memory)");
-  app.add_flag("--strict-sizes", o.strict_sizes, "Refuse sizes too coarse for a stratum's thickness instead of refining them");
+  app.add_flag("--strict-sizes", o.strict_sizes,
+               "Refuse sizes too coarse for a stratum's thickness instead of refining them");
 
   // A hard stop a while after --time-limit, in case CGAL does not return.
   std::mutex writing_mutex;
@@ -201,9 +218,9 @@ int main(int argc, char** argv) {
     const geotet::TetMesh& m = result.mesh;
     tool.info(std::to_string(m.vertices.size()) + " vertices, " + std::to_string(m.tetrahedra.size()) +
               " tetrahedra, " + std::to_string(m.triangles.size()) + " triangles, " + std::to_string(m.edges.size()) +
-              " feature edges in " + fixed(result.seconds, 1) + " s; dihedral angles " +
-              fixed(result.min_dihedral, 2) + " to " + fixed(result.max_dihedral, 2) + " degrees, " +
-              std::to_string(result.below_10_degrees) + " tetrahedra under 10");
+              " feature edges in " + fixed(result.seconds, 1) + " s; dihedral angles " + fixed(result.min_dihedral, 2) +
+              " to " + fixed(result.max_dihedral, 2) + " degrees, " + std::to_string(result.below_10_degrees) +
+              " tetrahedra under 10");
     return geotet::kExitOk;
   });
 }

@@ -5,16 +5,18 @@
 #include "geotet/tool.hpp"
 
 int main(int argc, char** argv) {
-  geotet::Tool tool("geo-orient", "Orient every surface of a model coherently, and decide its sides by a point or a convention.");
+  geotet::Tool tool("geo-orient",
+                    "Orient every surface of a model coherently, and decide its sides by a point or a convention.");
   geotet::ModelInputOptions input;
   input.add_to(tool.app(), "Surface model files (several make one model)");
   std::string output = "-";
   std::vector<std::string> points;
   geotet::OrientOptions options;
   tool.app().add_option("-o,--output", output, "Output complex (.gtc; '-': standard output)")->default_val("-");
-  tool.app().add_option("--point", points,
-                        "X,Y,Z: flip surfaces so the point lies behind them (on their negative side); NAME=X,Y,Z for one "
-                        "surface (repeatable)")
+  tool.app()
+      .add_option("--point", points,
+                  "X,Y,Z: flip surfaces so the point lies behind them (on their negative side); NAME=X,Y,Z for one "
+                  "surface (repeatable)")
       ->allow_extra_args(false);
   tool.app().add_flag("--up", options.up, "Horizons and faults face +z; vertical surfaces face +x, then +y");
   tool.app().add_flag("--outward", options.outward, "Closed surfaces face outward");

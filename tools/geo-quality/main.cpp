@@ -1,8 +1,8 @@
 // geo-quality: element quality of a tetrahedral mesh, gates for make and CI,
 // and the mesh's fidelity to the labelled model it came from.
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -31,8 +31,10 @@ struct Stopwatch {
 }  // namespace
 
 int main(int argc, char** argv) {
-  geotet::Tool tool("geo-quality", "Report the element quality of a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu), check it against "
-                                   "gates and against the model it came from.");
+  geotet::Tool tool(
+      "geo-quality",
+      "Report the element quality of a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu), check it against "
+      "gates and against the model it came from.");
   geotet::MeshInputOptions input;
   std::string output = "-";
   std::string format = "text";
@@ -52,14 +54,16 @@ int main(int argc, char** argv) {
   app.add_option("--require", requires_,
                  "Gate: [SUBDOMAIN:]METRIC[.STAT] OP NUMBER, e.g. 'min_dihedral>=10', 'skew.p99<0.9' (repeatable)")
       ->allow_extra_args(false);
-  app.add_option("--against", against, "The labelled model the mesh came from (.gtc or any model format): check volumes "
-                                       "and distances per stratum");
+  app.add_option("--against", against,
+                 "The labelled model the mesh came from (.gtc or any model format): check volumes "
+                 "and distances per stratum");
   app.add_option("--max-volume-error", fidelity.max_volume_error,
                  "With --against: largest relative volume error of a stratum")
       ->check(geotet::cli::number_in(0, HUGE_VAL))
       ->default_val(0.01);
-  app.add_option("--max-distance", fidelity.max_distance,
-                 "With --against: largest distance of a boundary vertex to the model, relative to its bounding-box diagonal")
+  app.add_option(
+         "--max-distance", fidelity.max_distance,
+         "With --against: largest distance of a boundary vertex to the model, relative to its bounding-box diagonal")
       ->check(geotet::cli::number_in(0, HUGE_VAL))
       ->default_val(0.01);
   app.add_option("--max-surface-distance", fidelity.max_surface_distance,
@@ -69,8 +73,8 @@ int main(int argc, char** argv) {
   return tool.run(argc, argv, [&] {
     const std::vector<geotet::Requirement> requirements = geotet::parse_requirements(requires_);
     for (const geotet::Requirement& r : requirements)
-      if (r.percentile >= 0 && std::find(options.percentiles.begin(), options.percentiles.end(), r.percentile) ==
-                                   options.percentiles.end())
+      if (r.percentile >= 0 &&
+          std::find(options.percentiles.begin(), options.percentiles.end(), r.percentile) == options.percentiles.end())
         options.percentiles.push_back(r.percentile);
     Stopwatch clock;
     options.progress = tool.progress();
@@ -90,8 +94,10 @@ int main(int argc, char** argv) {
     geotet::collect_failures(report);
 
     geotet::AtomicOutput out(output);
-    if (format == "json") geotet::write_quality_json(out.stream(), report);
-    else geotet::write_quality_text(out.stream(), report);
+    if (format == "json")
+      geotet::write_quality_json(out.stream(), report);
+    else
+      geotet::write_quality_text(out.stream(), report);
     out.commit();
     if (!plot.empty()) geotet::write_quality_svgs(plot, report);
 

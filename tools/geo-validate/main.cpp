@@ -48,7 +48,8 @@ int main(int argc, char** argv) {
       ->type_name("R")
       ->check(geotet::cli::number_in(0, 1))
       ->default_val(options.gap_tolerance);
-  app.add_option("--short-edge-ratio", options.short_edge_ratio, "Short edges: shorter than this fraction of the median edge")
+  app.add_option("--short-edge-ratio", options.short_edge_ratio,
+                 "Short edges: shorter than this fraction of the median edge")
       ->type_name("R")
       ->check(geotet::cli::number_in(0, 1))
       ->default_val(options.short_edge_ratio);

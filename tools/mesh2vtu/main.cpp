@@ -25,7 +25,9 @@ bool is_stdout_name(const std::string& name) { return name == "-"; }
 }  // namespace
 
 int main(int argc, char** argv) {
-  geotet::Tool tool("mesh2vtu", "Convert a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu) to a VTK XML unstructured grid (.vtu).");
+  geotet::Tool tool(
+      "mesh2vtu",
+      "Convert a tetrahedral mesh (Medit .mesh, Gmsh .msh, VTK .vtu) to a VTK XML unstructured grid (.vtu).");
   geotet::MeshInputOptions input;
   std::string output;
   std::string surfaces;
@@ -36,10 +38,10 @@ int main(int argc, char** argv) {
   tool.app().add_option("-o,--output", output, "Output grid (.vtu; a file, not standard output)")->required();
   tool.app().add_option("--surfaces", surfaces, "Also write the boundary and interface triangles to this .vtp file");
   tool.app().add_flag("--quality", quality, "Add geo-quality's per-tetrahedron metrics as cell arrays");
-  tool.app().add_flag("--no-names", no_names,
-                      "Leave out the SubdomainNames/SurfaceNames arrays (the ids stay)");
+  tool.app().add_flag("--no-names", no_names, "Leave out the SubdomainNames/SurfaceNames arrays (the ids stay)");
   tool.app()
-      .add_option("--break-angle", break_angle, "Degrees: for --surfaces of a mesh without triangles, where skin sides break")
+      .add_option("--break-angle", break_angle,
+                  "Degrees: for --surfaces of a mesh without triangles, where skin sides break")
       ->default_val(45.0)
       ->check(geotet::cli::number_in(0, 180));
   return tool.run(argc, argv, [&] {
@@ -57,16 +59,19 @@ int main(int argc, char** argv) {
     if (!surfaces.empty()) surface_out = std::make_unique<geotet::AtomicOutput>(surfaces, true);
     const geotet::VtuSummary summary = geotet::write_vtu(out.temporary_path(), mesh, options);
     if (surface_out) {
-      const geotet::VtpSummary s = geotet::write_surfaces_vtp(surface_out->temporary_path(), mesh, options.names, break_angle);
+      const geotet::VtpSummary s =
+          geotet::write_surfaces_vtp(surface_out->temporary_path(), mesh, options.names, break_angle);
       for (const std::string& w : s.warnings) tool.warning(w);
-      if (s.from_skin) tool.info("the mesh has no triangles: " + surfaces + " holds its boundary, one surface per skin side");
+      if (s.from_skin)
+        tool.info("the mesh has no triangles: " + surfaces + " holds its boundary, one surface per skin side");
       tool.detail("wrote " + std::to_string(s.triangles) + " triangles to " + surfaces);
     }
     out.commit();
     if (surface_out) surface_out->commit();
     for (const std::string& w : summary.warnings) tool.warning(w);
     if (summary.flat_cells) tool.warning(std::to_string(summary.flat_cells) + " tetrahedra have zero volume");
-    if (summary.reoriented_cells) tool.detail(std::to_string(summary.reoriented_cells) + " cells reordered to be right-handed");
+    if (summary.reoriented_cells)
+      tool.detail(std::to_string(summary.reoriented_cells) + " cells reordered to be right-handed");
     tool.detail("wrote " + std::to_string(summary.points) + " points and " + std::to_string(summary.cells) + " cells");
     return geotet::kExitOk;
   });

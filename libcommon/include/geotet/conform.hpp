@@ -44,9 +44,9 @@ struct ConformOptions {
   // The surface that is the top of the model where it lies inside the box (empty: the box's top wall).
   std::string top;
   // Distances; negative means "from the model" (a fraction of the box diagonal, below).
-  double extend = -1;  // free borders this close to a wall or surface are extended to it
-  double trim = -1;    // pieces dangling past a surface by less than this are removed
-  double snap = -1;    // vertices closer than this are welded
+  double extend = -1;    // free borders this close to a wall or surface are extended to it
+  double trim = -1;      // pieces dangling past a surface by less than this are removed
+  double snap = -1;      // vertices closer than this are welded
   double min_cell = -1;  // cells of a smaller volume are merged into a neighbour (default: trim distance cubed)
   double extend_fraction = 0.03;
   double trim_fraction = 0.01;

@@ -26,7 +26,7 @@ struct Flac3dOptions {
   bool legacy = false;  // FLAC3D 5 .flac3d: no faces, numbered slots
   std::string producer = std::string("GeoTet ") + GEOTET_VERSION;
   std::string source = "mesh";  // names the input in messages ("model.mesh")
-  ProgressCallback progress;     // "writing", by lines written
+  ProgressCallback progress;    // "writing", by lines written
 };
 
 // A group as written: its name, slot and member count.
@@ -40,8 +40,8 @@ struct Flac3dSummary {
   std::size_t gridpoints = 0;
   std::size_t zones = 0;
   std::size_t faces = 0;
-  std::size_t reoriented_zones = 0;   // zones whose vertices 1 and 2 were swapped
-  std::size_t unused_vertices = 0;    // input vertices no tetrahedron uses (not written)
+  std::size_t reoriented_zones = 0;  // zones whose vertices 1 and 2 were swapped
+  std::size_t unused_vertices = 0;   // input vertices no tetrahedron uses (not written)
   std::vector<Flac3dGroup> zone_groups;
   std::vector<Flac3dGroup> face_groups;  // surfaces first, then the skin sides
   std::vector<std::string> warnings;

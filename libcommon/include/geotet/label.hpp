@@ -20,15 +20,15 @@ struct LabelOptions {
 struct SubdomainSummary {
   int id = 0;
   std::string name;
-  double volume = 0;            // from the labelled surfaces (divergence theorem)
-  std::size_t cells = 0;        // connected pieces
+  double volume = 0;                  // from the labelled surfaces (divergence theorem)
+  std::size_t cells = 0;              // connected pieces
   std::vector<std::string> surfaces;  // the surfaces that bound it
 };
 
 struct LabelResult {
   std::vector<SubdomainSummary> subdomains;
-  std::size_t cells = 0;           // bounded cells of the complement
-  bool from_input_pairs = false;   // no seeds: the input's own pairs (GOCAD regions) were checked and completed
+  std::size_t cells = 0;          // bounded cells of the complement
+  bool from_input_pairs = false;  // no seeds: the input's own pairs (GOCAD regions) were checked and completed
   std::vector<std::string> warnings;
 };
 
@@ -38,7 +38,8 @@ struct LabelResult {
 // carries when there are none) and writes every part's pair and the
 // subdomains into `complex`. Throws RejectedError for leaks, unseeded cells,
 // seeds on surfaces or outside the model.
-LabelResult label_subdomains(SurfaceComplex& complex, const LabelOptions& options, const ProgressCallback& progress = {});
+LabelResult label_subdomains(SurfaceComplex& complex, const LabelOptions& options,
+                             const ProgressCallback& progress = {});
 
 // A seeds file: one "name x y z" a line (a name with blanks in double quotes), '#' comments.
 std::vector<NamedPoint> read_seeds_file(const std::string& path);

@@ -30,7 +30,7 @@ struct MeshReadReport {
 
 struct MeshReadOptions {
   std::size_t max_elements = 500'000'000;
-  ProgressCallback progress;    // "reading", as the share of input_bytes read
+  ProgressCallback progress;      // "reading", as the share of input_bytes read
   std::uint64_t input_bytes = 0;  // the input's size, when known (read_any_mesh sets it for files)
 };
 

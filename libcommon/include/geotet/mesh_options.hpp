@@ -20,7 +20,7 @@ namespace geotet {
 // output depend on the machine's speed when it is reached.
 struct OptimiserSettings {
   bool enabled = false;
-  double time_limit = 0;    // seconds
+  double time_limit = 0;  // seconds
   // ODT and Lloyd: iterations. Perturb and exude, sequential: steps, one per
   // vertex or tetrahedron taken from their queue (CGAL 5.5's exuder can cycle
   // for ever, its perturber run for minutes); 0: four per vertex of the mesh
@@ -44,7 +44,7 @@ struct MeshOptions {
   // Lower bound on protecting-ball radii (CGAL 5.6's edge_min_size), so that
   // feature protection terminates where curves nearly touch.
   std::optional<double> edge_min_size;
-  double facet_angle = 25;   // degrees, lower bound on surface triangle angles
+  double facet_angle = 25;  // degrees, lower bound on surface triangle angles
   // Upper bound on a tetrahedron's circumradius / shortest edge. 2, not
   // CGAL's 3: measured with default sizes, two threads, without the bulk
   // stage (bench/results/bulk-2026-12-20.md), it raised the radius ratio's p5
@@ -52,7 +52,7 @@ struct MeshOptions {
   // for 17 to 24 percent more tetrahedra; below 2 CGAL's refinement is not
   // known to terminate.
   double radius_edge = 2;
-  double feature_angle = 60; // degrees: edges sharper than this become protected curves
+  double feature_angle = 60;  // degrees: edges sharper than this become protected curves
   // The protecting balls of the curves: CGAL's own insertion one ball at a
   // time (5 times slower; kept to compare), instead of our layout
   // (mesh_cgal.cpp), which falls back to CGAL's where it cannot hold
@@ -83,8 +83,8 @@ struct MeshOptions {
   // degrees in 10 runs each of the faulted models, layercake, lens and RING
   // A1 and A2 (9.3 to 11.8 on faulted before them). One thread gives the
   // same bytes run after run.
-  int threads = 0;                       // 0: all cores; 1: sequential and deterministic
-  std::size_t max_vertices = 10'000'000; // 0: no limit
+  int threads = 0;                        // 0: all cores; 1: sequential and deterministic
+  std::size_t max_vertices = 10'000'000;  // 0: no limit
   // The default budget of CGAL's phases, from the model: meshing stops
   // (nothing written) past this many times the vertices its sizes call for
   // (expected_vertex_count, at least kMinExpectedVertices); 0: none. A
@@ -94,7 +94,7 @@ struct MeshOptions {
   // distance on curved surfaces (testdata, RING A1, A2, A5; bench/
   // bench_budget.sh), so 100 leaves a margin of 13 or more.
   double vertex_budget = 100;
-  double time_limit = 0;                 // seconds for the whole run, 0: none
+  double time_limit = 0;  // seconds for the whole run, 0: none
   // Seconds for one of CGAL's phases (kBudgetedPhases), 0: none. CGAL 5.5's
   // protection of feature curves takes seconds on the models we have measured
   // and never returns on some (curves meeting at tiny angles), hence a default.
@@ -102,7 +102,7 @@ struct MeshOptions {
   // Resident memory in bytes at which meshing stops; 0: none; negative: three
   // quarters of the machine's physical memory.
   double max_memory = -1;
-  bool strict_sizes = false;             // refuse sizes that cannot resolve a stratum
+  bool strict_sizes = false;  // refuse sizes that cannot resolve a stratum
   // Set from outside to stop the mesher (it then throws); may be null.
   std::atomic<bool>* stop = nullptr;
 };

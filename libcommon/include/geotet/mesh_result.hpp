@@ -27,23 +27,23 @@ struct StratumThickness {
 
 // The sizes the mesher uses, per subdomain and per patch.
 struct SizingPlan {
-  double diagonal = 0;                     // of the bounding box
-  std::vector<double> cell_size;           // by subdomain id (index 0 unused)
-  std::vector<double> patch_facet_size;    // by patch (patch_sources order)
+  double diagonal = 0;                   // of the bounding box
+  std::vector<double> cell_size;         // by subdomain id (index 0 unused)
+  std::vector<double> patch_facet_size;  // by patch (patch_sources order)
   std::vector<double> patch_facet_distance;
-  std::optional<double> edge_size;         // when given: every curve; else per curve from its patches
+  std::optional<double> edge_size;  // when given: every curve; else per curve from its patches
   double edge_min_size = 0;
-  std::vector<StratumThickness> thickness; // by subdomain id
+  std::vector<StratumThickness> thickness;  // by subdomain id
   // Sizes refined because they could not resolve a stratum (facet distance
   // above a fifth of its thickness, facet size above four times): one message
   // per stratum and size, with its thickness, the size requested and used.
   std::vector<std::string> refined_requested;  // the user's sizes
   std::vector<std::string> refined_defaults;   // derived defaults
-  double expected_vertices = 0;  // expected_vertex_count: what the sizes call for, roughly
+  double expected_vertices = 0;                // expected_vertex_count: what the sizes call for, roughly
 };
 
 struct MeshPhase {
-  std::string name;      // "protection", "refinement", "odt", ...
+  std::string name;  // "protection", "refinement", "odt", ...
   double seconds = 0;
   std::size_t vertices = 0;
   std::size_t cells = 0;  // cells in the complex after the phase
@@ -54,12 +54,12 @@ struct MeshResult {
   TetMesh mesh;
   SizingPlan sizing;
   std::vector<MeshPhase> phases;
-  std::size_t cgal_patches = 0;   // after detect_features
+  std::size_t cgal_patches = 0;  // after detect_features
   std::size_t feature_curves = 0;
-  std::size_t flipped_tetrahedra = 0;  // negatively oriented ones swapped on output
-  ImproveReport improvement;           // of the sliver removal, when it ran
-  FidelityReport fidelity;             // volumes per stratum against the input, distances
-  double min_dihedral = 0, max_dihedral = 0;  // degrees
+  std::size_t flipped_tetrahedra = 0;                     // negatively oriented ones swapped on output
+  ImproveReport improvement;                              // of the sliver removal, when it ran
+  FidelityReport fidelity;                                // volumes per stratum against the input, distances
+  double min_dihedral = 0, max_dihedral = 0;              // degrees
   std::size_t below_5_degrees = 0, below_10_degrees = 0;  // tetrahedra with a smaller dihedral angle
   std::size_t below_5_at_hard_places = 0;  // of those under 5, centroids where the input's angles bound them
   double seconds = 0;

@@ -42,10 +42,14 @@ void read_complex(std::istream& in, const std::string& label, SurfaceComplex& co
 
 // Individual readers (formats/*.cpp); each adds surfaces through a ComplexBuilder.
 void read_gocad(std::istream& in, const std::string& label, SurfaceComplex& complex, const ReadOptions& options);
-void read_off(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex, const ReadOptions& options);
-void read_obj(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex, const ReadOptions& options);
-void read_stl(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex, const ReadOptions& options);
-void read_ply(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex, const ReadOptions& options);
+void read_off(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex,
+              const ReadOptions& options);
+void read_obj(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex,
+              const ReadOptions& options);
+void read_stl(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex,
+              const ReadOptions& options);
+void read_ply(std::istream& in, const std::string& label, const std::string& stem, SurfaceComplex& complex,
+              const ReadOptions& options);
 // VTK PolyData, XML (.vtp) or legacy (.vtk); `content` is the whole file.
 void read_vtk_polydata(const std::string& content, bool xml, const std::string& label, const std::string& stem,
                        SurfaceComplex& complex, const ReadOptions& options);

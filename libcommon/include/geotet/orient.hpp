@@ -22,10 +22,10 @@ struct OrientOptions {
 
 struct SurfaceOrientation {
   std::string name;
-  std::uint32_t pieces = 0;           // edge-connected components
+  std::uint32_t pieces = 0;  // edge-connected components
   std::uint32_t flipped_triangles = 0;
-  std::uint32_t split_parts = 0;      // labelled parts split because only some of their triangles flipped
-  std::string rule;                   // what decided the sides
+  std::uint32_t split_parts = 0;  // labelled parts split because only some of their triangles flipped
+  std::string rule;               // what decided the sides
 };
 
 struct OrientResult {
@@ -37,6 +37,7 @@ struct OrientResult {
 // two triangles of a surface; a surface that cannot be oriented coherently is
 // a RejectedError naming it. Flipping triangles of a labelled part swaps its
 // pair, so labels stay true.
-OrientResult orient_surfaces(SurfaceComplex& complex, const OrientOptions& options, const ProgressCallback& progress = {});
+OrientResult orient_surfaces(SurfaceComplex& complex, const OrientOptions& options,
+                             const ProgressCallback& progress = {});
 
 }  // namespace geotet

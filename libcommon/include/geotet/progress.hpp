@@ -21,7 +21,8 @@ struct ProgressEvent {
 using ProgressCallback = std::function<void(const ProgressEvent&)>;
 
 // Calls the callback when there is one.
-inline void report(const ProgressCallback& callback, std::string phase, double fraction = -1.0, std::string detail = {}) {
+inline void report(const ProgressCallback& callback, std::string phase, double fraction = -1.0,
+                   std::string detail = {}) {
   if (callback) callback(ProgressEvent{std::move(phase), fraction, std::move(detail)});
 }
 

@@ -22,8 +22,8 @@ struct ClosestTriangle {
 
 struct RayHit {
   std::uint32_t triangle;
-  double distance;       // along the unit direction
-  bool degenerate;       // near an edge or vertex, or tied with another hit
+  double distance;  // along the unit direction
+  bool degenerate;  // near an edge or vertex, or tied with another hit
 };
 
 class TriangleSearch {

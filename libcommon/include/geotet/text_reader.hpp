@@ -3,8 +3,8 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <istream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>

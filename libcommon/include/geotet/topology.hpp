@@ -27,8 +27,8 @@ inline const Triangle& triangle_at(const SurfaceComplex& c, const TriangleRef& r
 // One use of an undirected edge by a triangle: `forward` when the triangle
 // runs the edge from its smaller to its larger vertex id.
 struct EdgeUse {
-  std::uint32_t lo, hi;     // vertex ids, lo < hi
-  std::uint32_t triangle;   // index into the triangle list the map was built from
+  std::uint32_t lo, hi;    // vertex ids, lo < hi
+  std::uint32_t triangle;  // index into the triangle list the map was built from
   bool forward;
 };
 

@@ -38,7 +38,7 @@ struct VtuSummary {
   std::size_t points = 0;
   std::size_t cells = 0;
   std::size_t reoriented_cells = 0;
-  std::size_t flat_cells = 0;  // kept (VTK can show them), but worth a warning
+  std::size_t flat_cells = 0;         // kept (VTK can show them), but worth a warning
   std::vector<std::string> warnings;  // names that XML cannot carry as they are
 };
 

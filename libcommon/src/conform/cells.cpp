@@ -75,7 +75,8 @@ std::size_t merge_small_cells(Work& work, double min_volume, std::vector<Surface
       SurfaceChanges& change = changes[sheet];
       ++change.cells_merged;
       change.area_merged += choice.area;
-      if (change.cells_merged == 1) change.merge_where = work.vertices[complex.surfaces[choice.surface].parts[choice.part].triangles.front()[0]];
+      if (change.cells_merged == 1)
+        change.merge_where = work.vertices[complex.surfaces[choice.surface].parts[choice.part].triangles.front()[0]];
       ++merged;
     }
     for (auto& entry : remove) {

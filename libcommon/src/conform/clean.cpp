@@ -68,7 +68,8 @@ std::vector<std::uint32_t> snap_targets(const std::vector<Point>& vertices, doub
       for (int a = 0; a < 3; ++a) n += vertices[v][a] == box->min[a] || vertices[v][a] == box->max[a];
       return n;
     };
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return on_walls(a) > on_walls(b); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return on_walls(a) > on_walls(b); });
   }
   std::vector<std::uint32_t> rank(vertices.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) rank[order[i]] = i;
@@ -147,7 +148,8 @@ void remove_bubbles(Work& work, double max_size, std::vector<SurfaceChanges>& ch
     std::map<std::uint32_t, bool> closed;
     for (std::uint32_t t = 0; t < sheet.triangles.size(); ++t) {
       const std::uint32_t root = pieces.find(t);
-      auto [it, added] = extent.emplace(root, Box{work.vertices[sheet.triangles[t][0]], work.vertices[sheet.triangles[t][0]]});
+      auto [it, added] =
+          extent.emplace(root, Box{work.vertices[sheet.triangles[t][0]], work.vertices[sheet.triangles[t][0]]});
       for (std::uint32_t v : sheet.triangles[t])
         for (int a = 0; a < 3; ++a) {
           it->second.min[a] = std::min(it->second.min[a], work.vertices[v][a]);
@@ -165,7 +167,8 @@ void remove_bubbles(Work& work, double max_size, std::vector<SurfaceChanges>& ch
       if (!closed[root]) continue;
       const Triangle& tri = sheet.triangles[t];
       const Point origin = extent[root].min;
-      const Point a = work.vertices[tri[0]] - origin, b = work.vertices[tri[1]] - origin, c = work.vertices[tri[2]] - origin;
+      const Point a = work.vertices[tri[0]] - origin, b = work.vertices[tri[1]] - origin,
+                  c = work.vertices[tri[2]] - origin;
       const double v = dot(a, cross(b, c)) / 6;
       volume[root] += t < winding.flip.size() && winding.flip[t] ? -v : v;
       area[root] += triangle_area(work, tri);
@@ -214,7 +217,7 @@ void fill_holes(Work& work, std::size_t max_edges, std::vector<SurfaceChanges>& 
       if (visited.count(start) || outs.size() != 1) continue;
       std::vector<std::uint32_t> loop{start};
       bool closed = false;
-      for (std::uint32_t v = outs.front(); loop.size() <= max_edges; ) {
+      for (std::uint32_t v = outs.front(); loop.size() <= max_edges;) {
         if (v == start) {
           closed = true;
           break;
@@ -233,7 +236,8 @@ void fill_holes(Work& work, std::size_t max_edges, std::vector<SurfaceChanges>& 
       centre = (1.0 / static_cast<double>(loop.size())) * centre;
       const std::uint32_t c = static_cast<std::uint32_t>(work.vertices.size());
       work.vertices.push_back(centre);
-      for (std::size_t k = 0; k < loop.size(); ++k) sheet.triangles.push_back({loop[(k + 1) % loop.size()], loop[k], c});
+      for (std::size_t k = 0; k < loop.size(); ++k)
+        sheet.triangles.push_back({loop[(k + 1) % loop.size()], loop[k], c});
       ++changes[s].holes_filled;
     }
   }

@@ -64,8 +64,8 @@ Box parse_box(const std::string& text, const std::string& option) {
 namespace {
 
 using conform::Sheet;
-using conform::Work;
 using conform::to_complex;
+using conform::Work;
 using Clock = std::chrono::steady_clock;
 
 Box bounding_box(const std::vector<Point>& vertices) {
@@ -103,10 +103,12 @@ Box box_from_surface(const SurfaceComplex& surface, const std::string& label) {
         const Point &p = surface.vertices[t[0]], &q = surface.vertices[t[1]], &r = surface.vertices[t[2]];
         bool in_wall = false;
         for (int a = 0; a < 3; ++a)
-          for (double plane : {box.min[a], box.max[a]}) in_wall = in_wall || (p[a] == plane && q[a] == plane && r[a] == plane);
+          for (double plane : {box.min[a], box.max[a]})
+            in_wall = in_wall || (p[a] == plane && q[a] == plane && r[a] == plane);
         if (!in_wall)
           throw RejectedError(label, "triangle " + format_point(p) + ", " + format_point(q) + ", " + format_point(r) +
-                                         " of surface '" + s.name + "' is in no wall of the box: geo-conform takes an "
+                                         " of surface '" + s.name +
+                                         "' is in no wall of the box: geo-conform takes an "
                                          "axis-aligned box only; give it with --box");
         area += 0.5 * norm(area_normal(p, q, r));
       }
@@ -215,13 +217,15 @@ void extend_sheets_to_walls(Work& work, const Box& box, double distance_limit, d
   prism.resize(work.input_sheets(), 0);
   for (std::size_t s = 0; s < work.input_sheets(); ++s) {
     if (prism[s]) {
-      conform::extend_to_walls(work, s, box, distance_limit, overshoot, conform::WallDirection::normal, report.surfaces[s]);
+      conform::extend_to_walls(work, s, box, distance_limit, overshoot, conform::WallDirection::normal,
+                               report.surfaces[s]);
       continue;
     }
     const std::size_t vertices = work.vertices.size();
     const std::vector<Triangle> triangles = work.sheets[s].triangles;
     const SurfaceChanges before = report.surfaces[s];
-    conform::extend_to_walls(work, s, box, distance_limit, overshoot, conform::WallDirection::tangent, report.surfaces[s]);
+    conform::extend_to_walls(work, s, box, distance_limit, overshoot, conform::WallDirection::tangent,
+                             report.surfaces[s]);
     if (work.sheets[s].triangles.size() == triangles.size()) continue;
     const bool tangent_crosses = crosses_itself_in_box(work, s, box);
     const std::size_t tangent_short = conform::left_short_of_walls(work, s, box, distance_limit, overshoot);
@@ -232,7 +236,8 @@ void extend_sheets_to_walls(Work& work, const Box& box, double distance_limit, d
     prism_work.sheets = {work.sheets[s]};
     prism_work.sheets.front().triangles = triangles;
     SurfaceChanges prism_change = before;
-    conform::extend_to_walls(prism_work, 0, box, distance_limit, overshoot, conform::WallDirection::normal, prism_change);
+    conform::extend_to_walls(prism_work, 0, box, distance_limit, overshoot, conform::WallDirection::normal,
+                             prism_change);
     const bool prism_crosses = crosses_itself_in_box(prism_work, 0, box);
     const std::size_t prism_short = conform::left_short_of_walls(prism_work, 0, box, distance_limit, overshoot);
     if (prism_crosses || (!tangent_crosses && prism_short >= tangent_short)) continue;
@@ -319,7 +324,8 @@ ConformResult conform_surfaces(const SurfaceComplex& input, const ConformOptions
     sheet.name = surface.name;
     sheet.kind = surface.kind;
     sheet.source = surface.source;
-    for (const Part& part : surface.parts) sheet.triangles.insert(sheet.triangles.end(), part.triangles.begin(), part.triangles.end());
+    for (const Part& part : surface.parts)
+      sheet.triangles.insert(sheet.triangles.end(), part.triangles.begin(), part.triangles.end());
     if (surface.name == options.top) top = static_cast<int>(work.sheets.size());
     work.sheets.push_back(std::move(sheet));
   }
@@ -415,8 +421,9 @@ ConformResult conform_surfaces(const SurfaceComplex& input, const ConformOptions
   const ValidationReport validation = validate_complex(result.complex, check);
   lap("check");
   if (validation.count(Severity::error) > 0)
-    throw RejectedError("", "the conformed surfaces are not a valid complex: " + first_error(result.complex, validation) +
-                                "; try a larger --snap or --trim, or fix the input surfaces there");
+    throw RejectedError("",
+                        "the conformed surfaces are not a valid complex: " + first_error(result.complex, validation) +
+                            "; try a larger --snap or --trim, or fix the input surfaces there");
   result.report = std::move(report);
   return result;
 }

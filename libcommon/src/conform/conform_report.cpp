@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <ostream>
 
-#include "geotet/conform.hpp"
 #include "../json_writer.hpp"
 #include "../report_format.hpp"
+#include "geotet/conform.hpp"
 
 namespace geotet {
 namespace {
@@ -28,8 +28,8 @@ void write_conform_text(std::ostream& out, const ConformReport& r) {
   out << "box: x " << num(b.min[0], 10) << " .. " << num(b.max[0], 10) << ", y " << num(b.min[1], 10) << " .. "
       << num(b.max[1], 10) << ", z " << num(b.min[2], 10) << " .. " << num(b.max[2], 10) << " (diagonal "
       << num(b.diagonal()) << ")\n";
-  out << "distances: extend " << num(r.extend) << ", trim " << num(r.trim) << ", snap " << num(r.snap)
-      << ", overshoot " << num(r.overshoot) << ", smallest cell " << num(r.min_cell) << "\n";
+  out << "distances: extend " << num(r.extend) << ", trim " << num(r.trim) << ", snap " << num(r.snap) << ", overshoot "
+      << num(r.overshoot) << ", smallest cell " << num(r.min_cell) << "\n";
   if (r.input_precision > 0)
     out << "input: single-precision coordinates (spacing " << num(r.input_precision)
         << " near the model); vertices closer than the snap distance are welded\n";
@@ -42,8 +42,9 @@ void write_conform_text(std::ostream& out, const ConformReport& r) {
           << s.degenerate_removed << " degenerate and " << s.duplicates_removed << " duplicated triangles removed, "
           << s.holes_filled << " small holes filled\n";
     if (s.bubbles_removed)
-      out << "  clean: " << s.bubbles_removed << " closed pieces smaller or thinner than the trim distance removed (area "
-          << num(s.area_bubbles) << "), the first at " << point_text(s.bubble_where) << "\n";
+      out << "  clean: " << s.bubbles_removed
+          << " closed pieces smaller or thinner than the trim distance removed (area " << num(s.area_bubbles)
+          << "), the first at " << point_text(s.bubble_where) << "\n";
     if (s.border_edges_extended)
       out << "  extend: " << s.border_edges_extended << " border edges (length " << num(s.border_length_extended)
           << ") extended to " << joined(s.extended_to) << ", area " << num(s.area_added) << " added, at most "
@@ -61,7 +62,8 @@ void write_conform_text(std::ostream& out, const ConformReport& r) {
       out << "  left: " << s.free_border_chains << " free border chain(s), length " << num(s.free_border_length)
           << ", one at " << point_text(s.free_border_where) << " (a tip inside the model, or a border farther than "
           << num(r.extend) << " from anything)\n";
-    if (s.needles) out << "  needles: " << s.needles << " triangles with an angle under 0.1 degrees (the mesher remeshes them)\n";
+    if (s.needles)
+      out << "  needles: " << s.needles << " triangles with an angle under 0.1 degrees (the mesher remeshes them)\n";
   }
   if (!r.crossings.empty()) {
     out << "\ncrossings and contacts (edges shared by two surfaces):\n";

@@ -22,7 +22,8 @@ inline std::size_t hash_cell(std::uint64_t x, std::uint64_t y, std::uint64_t z) 
 }
 struct CellHash {
   std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
-    return hash_cell(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]), static_cast<std::uint64_t>(c[2]));
+    return hash_cell(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]),
+                     static_cast<std::uint64_t>(c[2]));
   }
 };
 

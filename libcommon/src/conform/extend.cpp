@@ -56,7 +56,8 @@ Border find_border(const Work& work, const Sheet& sheet) {
     if (last - first != 1) return;
     const Triangle& t = sheet.triangles[first->triangle];
     int k = 0;
-    while (!(t[k] == first->lo && t[(k + 1) % 3] == first->hi) && !(t[k] == first->hi && t[(k + 1) % 3] == first->lo)) ++k;
+    while (!(t[k] == first->lo && t[(k + 1) % 3] == first->hi) && !(t[k] == first->hi && t[(k + 1) % 3] == first->lo))
+      ++k;
     const bool flipped = first->triangle < winding.flip.size() && winding.flip[first->triangle];
     const BorderEdge e{t[k], t[(k + 1) % 3], t[(k + 2) % 3], flipped};
     border.edges_at[e.a].push_back(border.edges.size());
@@ -116,7 +117,7 @@ std::size_t add_strip(Work& work, Sheet& sheet, const Border& border, const std:
       return it != onto.end() && it->second == to;
     };
     if (step(e.a, e.b) || step(e.b, e.a)) continue;  // the step's own edge becomes the strip's side
-    const Point a = work.vertices[e.a];  // copies: copy_of() below grows the array
+    const Point a = work.vertices[e.a];              // copies: copy_of() below grows the array
     const Point b = work.vertices[e.b];
     // The sheet's side of the strip: the border triangle's normal, or the
     // smoothed normals where it is a sliver (no reliable normal of its own).
@@ -205,7 +206,7 @@ void extend_to_walls(Work& work, std::size_t s, const Box& box, double distance_
     const Border border = find_border(work, sheet);
     std::map<std::uint32_t, Point> moved;
     std::map<std::uint32_t, std::vector<int>> close;  // border vertex -> the walls it is close to
-    std::vector<std::uint32_t> candidates;  // close to a wall, but facing none: moved only beside moved ones
+    std::vector<std::uint32_t> candidates;            // close to a wall, but facing none: moved only beside moved ones
     std::vector<std::string> targets;
     std::map<std::uint32_t, Point> direction;
     std::map<std::uint32_t, std::vector<int>> facing_of;
@@ -373,8 +374,8 @@ void extend_to_surfaces(Work& work, double distance_limit, double overshoot, std
     // Name the surface most of the border was extended to.
     std::map<std::uint32_t, std::size_t> votes;
     for (const auto& [v, target] : targets[s]) ++votes[target];
-    const auto most = std::max_element(votes.begin(), votes.end(),
-                                       [](const auto& x, const auto& y) { return x.second < y.second; });
+    const auto most =
+        std::max_element(votes.begin(), votes.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
     add_strip(work, work.sheets[s], borders[s], moves[s], {}, work.sheets[most->first].name, changes[s]);
   }
 }

@@ -225,7 +225,8 @@ std::size_t repair_t_junctions(Work& work) {
         const Point centre = (1.0 / 3.0) * (work.vertices[t[0]] + work.vertices[t[1]] + work.vertices[t[2]]);
         const std::uint32_t c = static_cast<std::uint32_t>(work.vertices.size());
         work.vertices.push_back(centre);
-        for (std::size_t i = 0; i < polygon.size(); ++i) out.push_back({polygon[i], polygon[(i + 1) % polygon.size()], c});
+        for (std::size_t i = 0; i < polygon.size(); ++i)
+          out.push_back({polygon[i], polygon[(i + 1) % polygon.size()], c});
         ++split;
       }
       sheet.triangles = std::move(out);

@@ -119,8 +119,8 @@ void snap_borders_to_walls(Work& work, const Box& box, double close_to_wall) {
         // Nor may it lay a triangle flat in a wall.
         bool in_wall = false;
         for (int a = 0; a < 3; ++a)
-          in_wall = in_wall || (p[a] != old[a] && work.vertices[tri[0]][a] == p[a] && work.vertices[tri[1]][a] == p[a] &&
-                                work.vertices[tri[2]][a] == p[a]);
+          in_wall = in_wall || (p[a] != old[a] && work.vertices[tri[0]][a] == p[a] &&
+                                work.vertices[tri[1]][a] == p[a] && work.vertices[tri[2]][a] == p[a]);
         work.vertices[v] = old;
         flips = flips || in_wall || dot(before, after) <= 0;
       }
@@ -247,7 +247,8 @@ void trim(Work& work, double trim_distance, std::vector<SurfaceChanges>& changes
       double contact_length = 0;
       for (std::uint32_t t : piece) {
         free = free || has_free[t];
-        for (const auto& e : contact[t]) contact_length += distance(work.vertices[e[0]], work.vertices[e[1]]), ++contacts;
+        for (const auto& e : contact[t])
+          contact_length += distance(work.vertices[e[0]], work.vertices[e[1]]), ++contacts;
       }
       SegmentGrid grid(work.vertices, trim_distance, contacts > 0 ? contact_length / static_cast<double>(contacts) : 0);
       for (std::uint32_t t : piece)

@@ -22,10 +22,10 @@
 #include <optional>
 #include <unordered_map>
 
+#include "../text_format.hpp"
 #include "geotet/error.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/text_reader.hpp"
-#include "../text_format.hpp"
 
 namespace geotet {
 namespace {
@@ -35,8 +35,8 @@ enum class ZAxis { elevation, depth };
 // A TFACE line of the Model3d header and the key vertices that identify it.
 struct HeaderTface {
   long long id = 0;
-  std::string type;   // lower case: boundary, normal_fault, none, ...
-  std::string tsurf;  // name of the TSurf it is a part of
+  std::string type;                 // lower case: boundary, normal_fault, none, ...
+  std::string tsurf;                // name of the TSurf it is a part of
   std::vector<Point> key_vertices;  // as stored, in the model's z axis
   std::uint32_t line = 0;
 };
@@ -59,7 +59,7 @@ struct Model3dHeader {
 // One TFACE section of a TSurf object, kept to match the Model3d header.
 struct TfaceSection {
   std::vector<std::uint32_t> defined_vertices;  // VRTX/ATOM inside it, for the key-vertex check
-  int part = -1;  // index in the surface's parts; -1 when it had no triangles (dropped)
+  int part = -1;                                // index in the surface's parts; -1 when it had no triangles (dropped)
 };
 
 struct TsurfObject {
@@ -148,9 +148,9 @@ class GocadParser {
     throw ParseError(reader_.file() + ":" + std::to_string(line), message);
   }
   [[noreturn]] void fail_truncated(const std::string& what, std::uint32_t start_line) const {
-    fail_at(std::max<std::uint32_t>(reader_.line_number(), 1),
-            "the file ends inside " + what + " started at line " + std::to_string(start_line) +
-                ", which has no END (is the file truncated?)");
+    fail_at(std::max<std::uint32_t>(reader_.line_number(), 1), "the file ends inside " + what + " started at line " +
+                                                                   std::to_string(start_line) +
+                                                                   ", which has no END (is the file truncated?)");
   }
   [[noreturn]] void fail_missing_end(const std::string& what, std::uint32_t start_line) const {
     reader_.fail("a new GOCAD object starts before " + what + " (line " + std::to_string(start_line) +
@@ -159,8 +159,9 @@ class GocadParser {
 
   void count(std::size_t& counter, const char* what) const {
     if (++counter > options_.max_elements)
-      reader_.fail("more than " + std::to_string(options_.max_elements) + " " + what +
-                   ", the limit for one input (is the file corrupt? if the model is really this large, raise the limit)");
+      reader_.fail(
+          "more than " + std::to_string(options_.max_elements) + " " + what +
+          ", the limit for one input (is the file corrupt? if the model is really this large, raise the limit)");
   }
 
   // ---- { ... } blocks ----------------------------------------------------
@@ -201,7 +202,8 @@ class GocadParser {
 
   long long vertex_id(std::size_t index) const {
     const long long id = parse_integer(reader_, words_[index], "a vertex id");
-    if (id < 0) reader_.fail("vertex id " + std::to_string(id) + " is negative; GOCAD vertex ids are positive integers");
+    if (id < 0)
+      reader_.fail("vertex id " + std::to_string(id) + " is negative; GOCAD vertex ids are positive integers");
     return id;
   }
 
@@ -259,7 +261,7 @@ class GocadParser {
       if (keyword == "VRTX" || keyword == "PVRTX") {
         if (words_.size() < 5) reader_.fail("expected '" + std::string(keyword) + " <id> <x> <y> <z>'");
         const long long id = vertex_id(1);
-        Point p = parse_point(reader_, words_, 2);  // properties after z are not needed
+        Point p = parse_point(reader_, words_, 2);      // properties after z are not needed
         if (z_axis == ZAxis::depth) p[2] = 0.0 - p[2];  // 0.0 - z: never -0.0
         count(vertex_count_, "vertices");
         define(id, builder_.add_vertex(p));
@@ -275,7 +277,8 @@ class GocadParser {
         define(id, vertex->global);
       } else if (keyword == "TRGL") {
         if (words_.size() < 4) reader_.fail("expected 'TRGL <v1> <v2> <v3>'");
-        if (ids.empty()) reader_.fail("TRGL before any VRTX: the vertices of a TSurf must be defined before its triangles");
+        if (ids.empty())
+          reader_.fail("TRGL before any VRTX: the vertices of a TSurf must be defined before its triangles");
         Triangle triangle{};
         for (std::size_t k = 0; k < 3; ++k) {
           const long long id = vertex_id(k + 1);
@@ -320,7 +323,7 @@ class GocadParser {
 
   void finish_tsurf(TsurfObject object, std::size_t surface_index) {
     Surface& surface = complex_.surfaces[surface_index];
-    surface.name = !object.name.empty()                ? object.name
+    surface.name = !object.name.empty()                 ? object.name
                    : !object.name_in_model_list.empty() ? object.name_in_model_list
                                                         : "surface_" + std::to_string(surface_index + 1);
     // A TFACE without triangles is no use in the complex, but its place in the
@@ -460,8 +463,9 @@ class GocadParser {
                           std::size_t ordinal) const {
     std::vector<std::uint32_t> vertices = section.defined_vertices;
     if (object.surface >= 0 && section.part >= 0)
-      for (const Triangle& t :
-           complex_.surfaces[static_cast<std::size_t>(object.surface)].parts[static_cast<std::size_t>(section.part)].triangles)
+      for (const Triangle& t : complex_.surfaces[static_cast<std::size_t>(object.surface)]
+                                   .parts[static_cast<std::size_t>(section.part)]
+                                   .triangles)
         vertices.insert(vertices.end(), t.begin(), t.end());
     for (Point key : tface.key_vertices) {
       if (model_.z_axis == ZAxis::depth) key[2] = 0.0 - key[2];
@@ -473,10 +477,11 @@ class GocadParser {
                std::abs(p[2] - key[2]) <= tolerance;
       });
       if (!found)
-        fail_at(tface.line, "key vertex (" + text_format::format_coordinates(key, 6, text_format::NonFinite::c_style, " ") + ") of TFACE " + std::to_string(tface.id) +
-                                " is not a vertex of TFACE number " + std::to_string(ordinal) + " of TSurf '" +
-                                tface.tsurf + "' (line " + std::to_string(object.line) +
-                                "); the Model3d header must list each TSurf's TFACEs in the order they appear in it");
+        fail_at(tface.line,
+                "key vertex (" + text_format::format_coordinates(key, 6, text_format::NonFinite::c_style, " ") +
+                    ") of TFACE " + std::to_string(tface.id) + " is not a vertex of TFACE number " +
+                    std::to_string(ordinal) + " of TSurf '" + tface.tsurf + "' (line " + std::to_string(object.line) +
+                    "); the Model3d header must list each TSurf's TFACEs in the order they appear in it");
     }
   }
 
@@ -531,9 +536,10 @@ class GocadParser {
       const HeaderRegion& region = claim.front ? *claim.front : *claim.back;
       const char* known = claim.front ? "+" : "-";
       const char* missing = claim.front ? "-" : "+";
-      fail_at(region.line, "TFACE " + std::to_string(claim.tface) + " has REGION '" + region.name + "' on its " + known +
-                               " side but no region on its " + missing + " side; list " + missing +
-                               std::to_string(claim.tface) + " in the region on the other side (Universe for the outside)");
+      fail_at(region.line, "TFACE " + std::to_string(claim.tface) + " has REGION '" + region.name + "' on its " +
+                               known + " side but no region on its " + missing + " side; list " + missing +
+                               std::to_string(claim.tface) +
+                               " in the region on the other side (Universe for the outside)");
     }
   }
 

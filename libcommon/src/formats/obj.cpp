@@ -15,10 +15,10 @@ namespace {
 
 bool is_ignored_statement(std::string_view keyword) {
   static constexpr std::array<std::string_view, 36> kIgnored = {
-      "vt",  "vn",       "vp",       "l",      "p",        "s",          "mg",         "usemtl",    "mtllib",
-      "usemap", "maplib", "lod",     "bevel",  "c_interp", "d_interp",   "shadow_obj", "trace_obj", "ctech",
-      "stech", "cstype", "deg",      "bmat",   "step",     "curv",       "curv2",      "surf",      "parm",
-      "trim",  "hole",   "scrv",     "sp",     "end",      "con",        "call",       "csh",       "res"};
+      "vt",     "vn",     "vp",   "l",     "p",        "s",        "mg",         "usemtl",    "mtllib",
+      "usemap", "maplib", "lod",  "bevel", "c_interp", "d_interp", "shadow_obj", "trace_obj", "ctech",
+      "stech",  "cstype", "deg",  "bmat",  "step",     "curv",     "curv2",      "surf",      "parm",
+      "trim",   "hole",   "scrv", "sp",    "end",      "con",      "call",       "csh",       "res"};
   return std::find(kIgnored.begin(), kIgnored.end(), keyword) != kIgnored.end();
 }
 
@@ -26,7 +26,8 @@ bool is_ignored_statement(std::string_view keyword) {
 // indices count back from the last vertex read so far.
 std::uint32_t corner_vertex(const TextReader& reader, std::string_view corner, const FileVertices& vertices) {
   const long long index = parse_integer(reader, corner.substr(0, corner.find('/')), "a vertex index");
-  if (index == 0) reader.fail("vertex index 0 is not valid (OBJ indices start at 1; negative ones count back from the last vertex)");
+  if (index == 0)
+    reader.fail("vertex index 0 is not valid (OBJ indices start at 1; negative ones count back from the last vertex)");
   if (index > 0) return vertices.id(reader, index, " before this line");
   const long long absolute = static_cast<long long>(vertices.size()) + 1 + index;
   if (absolute < 1)

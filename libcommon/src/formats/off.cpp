@@ -1,8 +1,8 @@
 // OFF (Object File Format), ASCII: the OFF, COFF, NOFF and CNOFF headers.
 // One vertex or face per line; normals and colors after the coordinates, and
 // colors after a face's indices, are ignored. One surface named after the file.
-#include "reader_support.hpp"
 #include "geotet/model_io.hpp"
+#include "reader_support.hpp"
 
 namespace geotet {
 

@@ -127,7 +127,8 @@ class PlyReader {
     std::size_t first = 0;
     for (std::size_t f = 0; f < faces_.sizes.size(); ++f) {
       ids.clear();
-      for (std::size_t k = first; k < first + faces_.sizes[f]; ++k) ids.push_back(vertices.id(at_file, faces_.corners[k]));
+      for (std::size_t k = first; k < first + faces_.sizes[f]; ++k)
+        ids.push_back(vertices.id(at_file, faces_.corners[k]));
       first += faces_.sizes[f];
       faces.add_polygon(at_file, ids.data(), ids.size(), faces_.lines.empty() ? 0 : faces_.lines[f]);
     }
@@ -148,10 +149,15 @@ class PlyReader {
       if (keyword == "comment" || keyword == "obj_info") continue;
       if (keyword == "format") {
         if (words.size() != 3) reader_.fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
-        if (words[1] == "ascii") encoding_ = Encoding::ascii;
-        else if (words[1] == "binary_little_endian") encoding_ = Encoding::binary_little_endian;
-        else if (words[1] == "binary_big_endian") encoding_ = Encoding::binary_big_endian;
-        else reader_.fail("unknown PLY format " + printable(words[1]) + "; expected ascii, binary_little_endian or binary_big_endian");
+        if (words[1] == "ascii")
+          encoding_ = Encoding::ascii;
+        else if (words[1] == "binary_little_endian")
+          encoding_ = Encoding::binary_little_endian;
+        else if (words[1] == "binary_big_endian")
+          encoding_ = Encoding::binary_big_endian;
+        else
+          reader_.fail("unknown PLY format " + printable(words[1]) +
+                       "; expected ascii, binary_little_endian or binary_big_endian");
         has_format = true;
       } else if (keyword == "element") {
         if (words.size() != 3) reader_.fail("expected 'element <name> <count>'");
@@ -209,7 +215,8 @@ class PlyReader {
         for (const Role role : {Role::x, Role::y, Role::z}) {
           const char* name = role == Role::x ? "x" : role == Role::y ? "y" : "z";
           Property* property = find_property(element, [&](const Property& p) { return p.name == name; });
-          if (!property || property->is_list) at_element.fail(std::string("the vertex element has no scalar property '") + name + "'");
+          if (!property || property->is_list)
+            at_element.fail(std::string("the vertex element has no scalar property '") + name + "'");
           property->role = role;
         }
       } else if (element.name == "face") {
@@ -251,7 +258,8 @@ class PlyReader {
       for (std::size_t i = 0; i < element.count; ++i) {
         std::string_view line;
         if (!next_content_line(reader_, line, '\0'))
-          fail_truncated(reader_, std::to_string(element.count) + " '" + element.name + "' lines, found " + std::to_string(i));
+          fail_truncated(reader_,
+                         std::to_string(element.count) + " '" + element.name + "' lines, found " + std::to_string(i));
         read_ascii_instance(element, split_words(line));
       }
     }
@@ -260,8 +268,7 @@ class PlyReader {
   void read_ascii_instance(const Element& element, const std::vector<std::string_view>& words) {
     std::size_t next = 0;
     auto take = [&](const Property& property) {
-      if (next >= words.size())
-        reader_.fail("the line ends before " + property.description);
+      if (next >= words.size()) reader_.fail("the line ends before " + property.description);
       return words[next++];
     };
     Point point{};
@@ -269,7 +276,8 @@ class PlyReader {
       if (!property.is_list) {
         const std::string_view word = take(property);
         if (property.role != Role::skipped)
-          point[static_cast<int>(property.role) - static_cast<int>(Role::x)] = parse_double(reader_, word, property.name.c_str());
+          point[static_cast<int>(property.role) - static_cast<int>(Role::x)] =
+              parse_double(reader_, word, property.name.c_str());
         continue;
       }
       const long long count = parse_integer(reader_, take(property), "a list count");
@@ -278,15 +286,16 @@ class PlyReader {
                      std::to_string(words.size() - next) + " more");
       if (property.role == Role::face_corners) {
         check_polygon_size(reader_, count);
-        for (long long k = 0; k < count; ++k) add_corner(reader_, parse_integer(reader_, words[next + k], "a vertex index"));
+        for (long long k = 0; k < count; ++k)
+          add_corner(reader_, parse_integer(reader_, words[next + k], "a vertex index"));
         faces_.sizes.push_back(static_cast<std::uint32_t>(count));
         faces_.lines.push_back(reader_.line_number());
       }
       next += static_cast<std::size_t>(count);
     }
     if (next != words.size())
-      reader_.fail("the line has " + std::to_string(words.size() - next) + " values more than element '" + element.name +
-                   "' declares");
+      reader_.fail("the line has " + std::to_string(words.size() - next) + " values more than element '" +
+                   element.name + "' declares");
     if (&element == vertex_element_) points_.push_back(point);
   }
 

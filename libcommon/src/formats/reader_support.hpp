@@ -61,8 +61,7 @@ std::size_t checked_vertex_index(const Location& at, long long index, std::size_
 
 template <class Location>
 void check_polygon_size(const Location& at, long long corner_count) {
-  if (corner_count < 3)
-    at.fail("a face needs at least 3 vertices, this one has " + std::to_string(corner_count));
+  if (corner_count < 3) at.fail("a face needs at least 3 vertices, this one has " + std::to_string(corner_count));
 }
 
 [[noreturn]] inline void fail_empty_file(const std::string& label, const char* format) {
@@ -137,7 +136,8 @@ class SurfaceFaces {
   // fan from its first corner (counted in fanned_polygons()). `source_line`
   // is the face's line in a text file, 0 for binary formats.
   template <class Location>
-  void add_polygon(const Location& at, const std::uint32_t* corners, std::size_t corner_count, std::uint32_t source_line) {
+  void add_polygon(const Location& at, const std::uint32_t* corners, std::size_t corner_count,
+                   std::uint32_t source_line) {
     check_polygon_size(at, static_cast<long long>(corner_count));
     if (corner_count - 2 > max_elements_ - std::min(max_elements_, triangle_count_))
       at.fail("more than " + std::to_string(max_elements_) + " triangles, the limit (is the file corrupt?)");

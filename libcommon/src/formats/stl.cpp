@@ -42,15 +42,17 @@ void read_binary(std::string_view data, const std::string& label, const std::str
                  const ReadOptions& options) {
   ByteCursor cursor(data, label);
   cursor.need(kBinaryHeaderSize,
-              "a binary STL's header (80 bytes and a triangle count; the file does not start with 'solid' as an ASCII STL does)");
+              "a binary STL's header (80 bytes and a triangle count; the file does not start with 'solid' as an ASCII "
+              "STL does)");
   cursor.skip(80, "the header");
   const std::uint64_t triangle_count = cursor.read_bits(4, false, "the triangle count");
   if (binary_size_for(triangle_count) != data.size())
-    cursor.fail_at(80, "binary STL header says " + std::to_string(triangle_count) + " triangles, which need 84 + 50 x " +
-                           std::to_string(triangle_count) + " = " + std::to_string(binary_size_for(triangle_count)) +
-                           " bytes, but the file has " + std::to_string(data.size()) +
-                           " bytes (truncated, or not an STL file?)");
-  checked_count(FixedLocation(label + ": byte 80"), static_cast<long long>(triangle_count), "triangle", options.max_elements);
+    cursor.fail_at(80, "binary STL header says " + std::to_string(triangle_count) +
+                           " triangles, which need 84 + 50 x " + std::to_string(triangle_count) + " = " +
+                           std::to_string(binary_size_for(triangle_count)) + " bytes, but the file has " +
+                           std::to_string(data.size()) + " bytes (truncated, or not an STL file?)");
+  checked_count(FixedLocation(label + ": byte 80"), static_cast<long long>(triangle_count), "triangle",
+                options.max_elements);
 
   ComplexBuilder builder(complex);
   FileVertices vertices(builder, options.max_elements, 0);
@@ -65,7 +67,8 @@ void read_binary(std::string_view data, const std::string& label, const std::str
       for (double& coordinate : p) {
         const std::size_t at = cursor.offset();
         coordinate = ByteCursor::float_from_bits(cursor.read_bits(4, false, "a vertex coordinate"));
-        if (!std::isfinite(coordinate)) cursor.fail_at(at, "a vertex coordinate is not a finite number (NaN or infinite)");
+        if (!std::isfinite(coordinate))
+          cursor.fail_at(at, "a vertex coordinate is not a finite number (NaN or infinite)");
       }
       corner = vertices.add(cursor, p);
     }

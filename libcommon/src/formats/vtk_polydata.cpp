@@ -42,7 +42,7 @@ class CapturingOutputWindow : public vtkOutputWindow {
   static CapturingOutputWindow* New();
   vtkTypeMacro(CapturingOutputWindow, vtkOutputWindow)  // the macro brings its own semicolon
 
-  void DisplayErrorText(const char* text) override {
+      void DisplayErrorText(const char* text) override {
     if (text && errors_.size() < 8) errors_.emplace_back(text);
   }
   void DisplayText(const char*) override {}
@@ -88,7 +88,8 @@ std::string plain_vtk_message(const std::string& text) {
 class VtkMessageCapture {
  public:
   VtkMessageCapture()
-      : lock_(mutex()), previous_window_(vtkOutputWindow::GetInstance()),
+      : lock_(mutex()),
+        previous_window_(vtkOutputWindow::GetInstance()),
         previous_stderr_verbosity_(vtkLogger::GetCurrentVerbosityCutoff()) {
     vtkOutputWindow::SetInstance(window_);
     vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
@@ -134,7 +135,8 @@ vtkSmartPointer<vtkPolyData> read_with_vtk_checked(const std::string& content, b
     reader->SetInputString(content);
     if (!reader->IsFilePolyData()) {
       capture.throw_if_failed(label, "is it a legacy VTK file?");
-      throw ParseError(label, "the legacy VTK file holds no POLYDATA dataset; only surfaces (DATASET POLYDATA) can be read");
+      throw ParseError(label,
+                       "the legacy VTK file holds no POLYDATA dataset; only surfaces (DATASET POLYDATA) can be read");
     }
     check_legacy_vtk_sizes(content, label, options.max_elements);
     reader->Update();
@@ -157,9 +159,18 @@ vtkSmartPointer<vtkPolyData> read_with_vtk(const std::string& content, bool xml,
 
 bool is_integer_type(int vtk_type) {
   switch (vtk_type) {
-    case VTK_CHAR: case VTK_SIGNED_CHAR: case VTK_UNSIGNED_CHAR: case VTK_SHORT: case VTK_UNSIGNED_SHORT:
-    case VTK_INT: case VTK_UNSIGNED_INT: case VTK_LONG: case VTK_UNSIGNED_LONG: case VTK_LONG_LONG:
-    case VTK_UNSIGNED_LONG_LONG: case VTK_ID_TYPE: return true;
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+    case VTK_UNSIGNED_CHAR:
+    case VTK_SHORT:
+    case VTK_UNSIGNED_SHORT:
+    case VTK_INT:
+    case VTK_UNSIGNED_INT:
+    case VTK_LONG:
+    case VTK_UNSIGNED_LONG:
+    case VTK_LONG_LONG:
+    case VTK_UNSIGNED_LONG_LONG:
+    case VTK_ID_TYPE: return true;
     default: return false;
   }
 }
@@ -205,8 +216,12 @@ class PolyDataFaces {
  public:
   PolyDataFaces(vtkPolyData& polydata, const std::string& label, const std::string& stem, ComplexBuilder& builder,
                 const ReadOptions& options)
-      : polydata_(polydata), label_(label), stem_(stem), vertices_(builder, options.max_elements, 0),
-        faces_(builder, label, options.max_elements), surface_ids_(surface_id_array(polydata, label)) {
+      : polydata_(polydata),
+        label_(label),
+        stem_(stem),
+        vertices_(builder, options.max_elements, 0),
+        faces_(builder, label, options.max_elements),
+        surface_ids_(surface_id_array(polydata, label)) {
     faces_.select(stem);
   }
 
@@ -237,7 +252,8 @@ class PolyDataFaces {
   // Strip triangle k is (k, k+1, k+2) for even k and (k+1, k, k+2) for odd k,
   // so that all keep the strip's orientation.
   void add_strips() {
-    const vtkIdType first_cell = polydata_.GetNumberOfVerts() + polydata_.GetNumberOfLines() + polydata_.GetNumberOfPolys();
+    const vtkIdType first_cell =
+        polydata_.GetNumberOfVerts() + polydata_.GetNumberOfLines() + polydata_.GetNumberOfPolys();
     visit(polydata_.GetStrips(), first_cell, [&](const ItemLocation& at, vtkIdType count, const vtkIdType* points) {
       check_polygon_size(at, count);
       for (vtkIdType k = 0; k + 2 < count; ++k) {
@@ -267,7 +283,8 @@ class PolyDataFaces {
       vtkIdType count = 0;
       const vtkIdType* points = nullptr;
       it->GetCurrentCell(count, points);
-      if (surface_ids_) faces_.select(stem_ + "_" + std::to_string(static_cast<long long>(surface_ids_->GetTuple1(cell))));
+      if (surface_ids_)
+        faces_.select(stem_ + "_" + std::to_string(static_cast<long long>(surface_ids_->GetTuple1(cell))));
       add_cell(ItemLocation{label_, "cell", cell}, count, points);
     }
   }

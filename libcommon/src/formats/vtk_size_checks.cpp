@@ -17,8 +17,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -175,9 +175,11 @@ class XmlCountCheck {
       cells += std::max(n, 0LL);
       if (vtkXMLDataElement* arrays = piece.FindNestedElementWithName(kind); arrays && n > 0) require_blocks(*arrays);
     }
-    const std::pair<const char*, long long> holders[] = {{"Points", points}, {"PointData", points}, {"CellData", cells}};
+    const std::pair<const char*, long long> holders[] = {
+        {"Points", points}, {"PointData", points}, {"CellData", cells}};
     for (const auto& [name, count] : holders)
-      if (vtkXMLDataElement* arrays = piece.FindNestedElementWithName(name); arrays && count > 0) require_blocks(*arrays);
+      if (vtkXMLDataElement* arrays = piece.FindNestedElementWithName(name); arrays && count > 0)
+        require_blocks(*arrays);
   }
 
   // VTK 9.1 also dereferences a null when it cannot read a cell data array
@@ -218,8 +220,9 @@ class XmlCountCheck {
       return;
     const std::string name = what + " " + printable(array.GetAttribute("Name") ? array.GetAttribute("Name") : "");
     const std::size_t start = element_data_start(array);
-    const std::string_view text = start == std::string::npos ? std::string_view()
-                                                              : std::string_view(content_).substr(start, content_.find('<', start) - start);
+    const std::string_view text = start == std::string::npos
+                                      ? std::string_view()
+                                      : std::string_view(content_).substr(start, content_.find('<', start) - start);
     long long values = 0;
     for (std::size_t pos = 0; pos < text.size();) {
       pos = text.find_first_not_of(" \t\r\n", pos);
@@ -273,7 +276,8 @@ class XmlCountCheck {
       vtkXMLDataElement* cell_arrays = piece.FindNestedElementWithName(kind);
       vtkXMLDataElement* offsets =
           cell_arrays ? cell_arrays->FindNestedElementWithNameAndAttribute("DataArray", "Name", "offsets") : nullptr;
-      if (!offsets || !piece.GetScalarAttribute((std::string("NumberOf") + kind).c_str(), cells) || cells <= 0) continue;
+      if (!offsets || !piece.GetScalarAttribute((std::string("NumberOf") + kind).c_str(), cells) || cells <= 0)
+        continue;
       if (const std::optional<long long> last = last_value(*offsets, cells))
         check(*offsets, *last, std::string(kind) + " connectivity");
     }
@@ -291,8 +295,9 @@ class XmlCountCheck {
 
   void check_array(vtkXMLDataElement& array, long long items) const {
     // VTK 9.1 dereferences the null array it makes of an unknown type (in FieldData).
-    static constexpr std::array<std::string_view, 12> kTypes = {"Int8",  "Int16",  "Int32",   "Int64",   "UInt8",  "UInt16",
-                                                               "UInt32", "UInt64", "Float32", "Float64", "String", "Bit"};
+    static constexpr std::array<std::string_view, 12> kTypes = {"Int8",    "Int16",   "Int32",  "Int64",
+                                                                "UInt8",   "UInt16",  "UInt32", "UInt64",
+                                                                "Float32", "Float64", "String", "Bit"};
     const char* type = array.GetAttribute("type");
     if (!type || std::find(kTypes.begin(), kTypes.end(), std::string_view(type)) == kTypes.end())
       at(array).fail("unknown DataArray type " + printable(type ? type : "") +
@@ -319,8 +324,8 @@ class XmlCountCheck {
     const std::string what = "compressed array " + printable(name ? name : "");
     auto fail = [&](const std::string& problem) { at(array).fail(what + " " + problem + " (is the file corrupt?)"); };
     if (header.size() > 0 && header[0] > content_.size() / header_word_size())
-      fail("declares " + std::to_string(header[0]) + " blocks, more than a file of " +
-           std::to_string(content_.size()) + " bytes can hold");
+      fail("declares " + std::to_string(header[0]) + " blocks, more than a file of " + std::to_string(content_.size()) +
+           " bytes can hold");
     if (header.size() > 1 && header[0] > 0 && (header[1] == 0 || header[1] / kZlibExpansion > content_.size()))
       fail("declares blocks of " + std::to_string(header[1]) + " bytes");
     if (header.size() > 2 && header[2] > header[1])
@@ -420,7 +425,8 @@ class XmlCountCheck {
     std::size_t read = 0;
     vtkTypeInt64 offset = 0;
     if (format && std::strcmp(format, "appended") == 0) {
-      if (array.GetScalarAttribute("offset", offset)) read = parser_->ReadAppendedData(offset, word.data(), last, 1, type);
+      if (array.GetScalarAttribute("offset", offset))
+        read = parser_->ReadAppendedData(offset, word.data(), last, 1, type);
     } else {
       read = parser_->ReadInlineData(&array, format && std::strcmp(format, "ascii") == 0, word.data(), last, 1, type);
     }
@@ -477,7 +483,9 @@ class LegacyLayoutCheck {
   }
 
  private:
-  static bool starts_with(std::string_view text, std::string_view prefix) { return text.substr(0, prefix.size()) == prefix; }
+  static bool starts_with(std::string_view text, std::string_view prefix) {
+    return text.substr(0, prefix.size()) == prefix;
+  }
   static bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
 
   // True when the rest is left for check_attribute_lines(): at CELL_DATA or
@@ -490,8 +498,8 @@ class LegacyLayoutCheck {
       if (starts_with(keyword, "points")) {
         const std::size_t points = count(at, "points");
         skip_values(at, "points", points * 3, value_size(at, "points"));
-      } else if (starts_with(keyword, "vertices") || starts_with(keyword, "lines") || starts_with(keyword, "polygons") ||
-                 starts_with(keyword, "triangle_strips")) {
+      } else if (starts_with(keyword, "vertices") || starts_with(keyword, "lines") ||
+                 starts_with(keyword, "polygons") || starts_with(keyword, "triangle_strips")) {
         const std::string what = keyword.substr(0, keyword.find_first_of("0123456789"));
         const std::size_t cells = count(at, what), values = count(at, what);
         if (counted_cells_)
@@ -528,8 +536,8 @@ class LegacyLayoutCheck {
         bool whole = false;
         if (leading_integer(w, &whole) && !whole) w.remove_prefix(w.find_first_not_of("+-0123456789"));
         if (to_lower(w) != "lookup_table" || (k == 0 && previous == "scalars")) continue;
-        check_lookup_table(at, std::vector<std::string_view>(words.begin() + static_cast<std::ptrdiff_t>(k),
-                                                             words.end()));
+        check_lookup_table(at,
+                           std::vector<std::string_view>(words.begin() + static_cast<std::ptrdiff_t>(k), words.end()));
         break;
       }
       previous = keyword;
@@ -606,7 +614,8 @@ class LegacyLayoutCheck {
         return false;
       }
       const unsigned long long values = static_cast<unsigned long long>(components) * tuples;  // both below 2^32
-      check_declared_count(at_array, static_cast<long long>(values), "field array value", content_.size(), 8, max_elements_);
+      check_declared_count(at_array, static_cast<long long>(values), "field array value", content_.size(), 8,
+                           max_elements_);
       skip_values(at_array, "field array", static_cast<std::size_t>(values), size);
     }
     return true;
@@ -617,9 +626,10 @@ class LegacyLayoutCheck {
     const std::string type = to_lower(type_name);
     if (type == "char" || type == "signed_char" || type == "unsigned_char") return 1;
     if (type == "short" || type == "unsigned_short") return 2;
-    if (type == "int" || type == "unsigned_int" || type == "float" || type == "vtktypeint32" || type == "vtktypeuint32") return 4;
-    if (type == "long" || type == "unsigned_long" || type == "double" || type == "vtkidtype" || type == "vtktypeint64" ||
-        type == "vtktypeuint64")
+    if (type == "int" || type == "unsigned_int" || type == "float" || type == "vtktypeint32" || type == "vtktypeuint32")
+      return 4;
+    if (type == "long" || type == "unsigned_long" || type == "double" || type == "vtkidtype" ||
+        type == "vtktypeint64" || type == "vtktypeuint64")
       return 8;
     return 0;
   }
@@ -666,9 +676,9 @@ class LegacyLayoutCheck {
   }
 
   [[noreturn]] void fail_list_word(const std::string& what, std::string_view text, const char* expected) const {
-    LineAt{label_, content_, static_cast<std::size_t>(text.data() - content_.data())}
-        .fail(std::string("expected ") + expected + " in the " + what + " list, found " + printable(text) +
-              " (does the list have as many values as its keyword line declares?)");
+    LineAt{label_, content_, static_cast<std::size_t>(text.data() - content_.data())}.fail(
+        std::string("expected ") + expected + " in the " + what + " list, found " + printable(text) +
+        " (does the list have as many values as its keyword line declares?)");
   }
 
   // Version 5 cells: OFFSETS <type> and CONNECTIVITY <type>, each with its values.
@@ -710,8 +720,8 @@ class LegacyLayoutCheck {
     for (std::size_t cell = 0; cell < cells; ++cell) {
       const long long points = next < values.size() ? values[next] : -1;
       if (points < 0 || static_cast<unsigned long long>(points) >= values.size() - next)
-        at.fail(what + " cell " + std::to_string(cell) + " does not fit in the list of " + std::to_string(values.size()) +
-                " integers the line declares");
+        at.fail(what + " cell " + std::to_string(cell) + " does not fit in the list of " +
+                std::to_string(values.size()) + " integers the line declares");
       next += static_cast<std::size_t>(points) + 1;
     }
     if (next != values.size())

@@ -5,11 +5,11 @@
 #include <map>
 #include <utility>
 
+#include "../buffered_writer.hpp"
+#include "../mesh_faces.hpp"
 #include "geotet/error.hpp"
 #include "geotet/mesh_topology.hpp"
 #include "geotet/text_reader.hpp"
-#include "../buffered_writer.hpp"
-#include "../mesh_faces.hpp"
 
 namespace geotet {
 
@@ -71,12 +71,14 @@ struct NamedGroups {
 // For each ref, the index of its group in `groups` (names from `names`, else
 // "<fallback>_<ref>"), groups ordered by smallest ref.
 std::map<int, std::size_t> groups_by_ref(const std::vector<int>& refs, const std::map<int, std::string>& names,
-                                         const char* fallback, NamedGroups& groups, std::vector<std::string>& warnings) {
+                                         const char* fallback, NamedGroups& groups,
+                                         std::vector<std::string>& warnings) {
   std::map<int, std::size_t> by_ref;
   for (int ref : refs) by_ref.emplace(ref, 0);
   for (auto& [ref, group] : by_ref) {
     auto it = names.find(ref);
-    const std::string name = it != names.end() && !it->second.empty() ? it->second : fallback + std::string("_") + std::to_string(ref);
+    const std::string name =
+        it != names.end() && !it->second.empty() ? it->second : fallback + std::string("_") + std::to_string(ref);
     group = groups.group(group_name(name, warnings));
   }
   return by_ref;
@@ -128,7 +130,8 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
   summary.zones = mesh.tetrahedra.size();
 
   NamedGroups zone_groups;
-  const auto zone_group_of = groups_by_ref(mesh.tetrahedron_refs, mesh.subdomain_names, "subdomain", zone_groups, summary.warnings);
+  const auto zone_group_of =
+      groups_by_ref(mesh.tetrahedron_refs, mesh.subdomain_names, "subdomain", zone_groups, summary.warnings);
   for (std::size_t i = 0; i < mesh.tetrahedra.size(); ++i)
     zone_groups.members[zone_group_of.at(mesh.tetrahedron_refs[i])].push_back(static_cast<std::uint32_t>(i + 1));
 
@@ -147,7 +150,8 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
       }
       return face_id[entry];
     };
-    const auto surface_group_of = groups_by_ref(mesh.triangle_refs, mesh.surface_names, "surface", surface_groups, summary.warnings);
+    const auto surface_group_of =
+        groups_by_ref(mesh.triangle_refs, mesh.surface_names, "surface", surface_groups, summary.warnings);
     std::vector<std::vector<std::uint32_t>> triangles_of(surface_groups.names.size());
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
       triangles_of[surface_group_of.at(mesh.triangle_refs[i])].push_back(static_cast<std::uint32_t>(i));
@@ -157,12 +161,13 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
         const std::size_t entry = table.find(t);
         if (entry == FaceTable::npos) {
           const auto name = mesh.surface_names.find(mesh.triangle_refs[i]);
-          throw RejectedError(source + ": triangle " + std::to_string(i + 1),
-                              "the triangle (vertices " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " +
-                                  std::to_string(t[2] + 1) + ", surface " +
-                                  (name != mesh.surface_names.end() ? quote(name->second) : std::to_string(mesh.triangle_refs[i])) +
-                                  ") is not a face of any tetrahedron; FLAC3D face groups must be zone faces "
-                                  "(was the mesh's surface triangulation changed after meshing?)");
+          throw RejectedError(
+              source + ": triangle " + std::to_string(i + 1),
+              "the triangle (vertices " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " +
+                  std::to_string(t[2] + 1) + ", surface " +
+                  (name != mesh.surface_names.end() ? quote(name->second) : std::to_string(mesh.triangle_refs[i])) +
+                  ") is not a face of any tetrahedron; FLAC3D face groups must be zone faces "
+                  "(was the mesh's surface triangulation changed after meshing?)");
         }
         surface_groups.members[g].push_back(id_of(entry, t));
       }

@@ -23,15 +23,38 @@ struct ElementType {
 ElementType element_type(long long type) {
   switch (type) {
     case 15: return {ElementKind::skip, false, "point"};
-    case 1: case 8: case 26: case 27: case 28: return {ElementKind::skip, false, "line"};
+    case 1:
+    case 8:
+    case 26:
+    case 27:
+    case 28: return {ElementKind::skip, false, "line"};
     case 2: return {ElementKind::triangle, false, "triangle"};
-    case 9: case 20: case 21: case 22: case 23: case 24: case 25: return {ElementKind::triangle, true, "triangle"};
+    case 9:
+    case 20:
+    case 21:
+    case 22:
+    case 23:
+    case 24:
+    case 25: return {ElementKind::triangle, true, "triangle"};
     case 4: return {ElementKind::tetrahedron, false, "tetrahedron"};
-    case 11: case 29: case 30: case 31: return {ElementKind::tetrahedron, true, "tetrahedron"};
-    case 3: case 10: case 16: return {ElementKind::surface_other, false, "quadrangle"};
-    case 5: case 12: case 17: case 92: case 93: return {ElementKind::volume_other, false, "hexahedron"};
-    case 6: case 13: case 18: return {ElementKind::volume_other, false, "prism"};
-    case 7: case 14: case 19: return {ElementKind::volume_other, false, "pyramid"};
+    case 11:
+    case 29:
+    case 30:
+    case 31: return {ElementKind::tetrahedron, true, "tetrahedron"};
+    case 3:
+    case 10:
+    case 16: return {ElementKind::surface_other, false, "quadrangle"};
+    case 5:
+    case 12:
+    case 17:
+    case 92:
+    case 93: return {ElementKind::volume_other, false, "hexahedron"};
+    case 6:
+    case 13:
+    case 18: return {ElementKind::volume_other, false, "prism"};
+    case 7:
+    case 14:
+    case 19: return {ElementKind::volume_other, false, "pyramid"};
     default: return {ElementKind::unknown, false, "unknown"};
   }
 }
@@ -53,17 +76,24 @@ class GmshReader {
         reader_.fail("not a Gmsh mesh: the file must start with $MeshFormat, found " + printable(line));
       if (line.front() != '$') reader_.fail("expected a section such as $Nodes, found " + printable(line));
       const std::string section(line.substr(1));
-      if (section == "MeshFormat") read_format();
-      else if (section == "PhysicalNames") read_physical_names();
-      else if (section == "Entities") read_entities();
-      else if (section == "Nodes") version_ < 4 ? read_nodes_2() : read_nodes_4();
-      else if (section == "Elements") version_ < 4 ? read_elements_2() : read_elements_4();
+      if (section == "MeshFormat")
+        read_format();
+      else if (section == "PhysicalNames")
+        read_physical_names();
+      else if (section == "Entities")
+        read_entities();
+      else if (section == "Nodes")
+        version_ < 4 ? read_nodes_2() : read_nodes_4();
+      else if (section == "Elements")
+        version_ < 4 ? read_elements_2() : read_elements_4();
       else if (section == "PartitionedEntities")
         reader_.fail("partitioned Gmsh meshes are not supported; save the mesh unpartitioned");
-      else skip_section(section);
+      else
+        skip_section(section);
     }
     if (!any) throw ParseError(label_, "the file is empty; expected a Gmsh mesh ($MeshFormat)");
-    if (mesh_.vertices.empty()) throw ParseError(reader_.where(), "no $Nodes section; the file is truncated or not a mesh");
+    if (mesh_.vertices.empty())
+      throw ParseError(reader_.where(), "no $Nodes section; the file is truncated or not a mesh");
     finish();
     return std::move(mesh_);
   }
@@ -111,12 +141,16 @@ class GmshReader {
     need(3, "version, file type and data size");
     const double version = parse_double(reader_, w[0], "the format version");
     if (integer(w[1], "the file type") != 0)
-      reader_.fail("binary Gmsh files are not supported; save the mesh as ASCII (gmsh: -format msh41 or msh22, "
-                   "Mesh.Binary = 0)");
-    if (version >= 2.0 && version < 3.0) version_ = 2;
-    else if (version == 4.1) version_ = 4;
+      reader_.fail(
+          "binary Gmsh files are not supported; save the mesh as ASCII (gmsh: -format msh41 or msh22, "
+          "Mesh.Binary = 0)");
+    if (version >= 2.0 && version < 3.0)
+      version_ = 2;
+    else if (version == 4.1)
+      version_ = 4;
     else
-      reader_.fail("Gmsh format version " + std::string(w[0]) + " is not supported; save the mesh as version 4.1 or 2.2 "
+      reader_.fail("Gmsh format version " + std::string(w[0]) +
+                   " is not supported; save the mesh as version 4.1 or 2.2 "
                    "(gmsh -format msh41 or -format msh22)");
     end_of("MeshFormat");
   }
@@ -151,7 +185,8 @@ class GmshReader {
         const std::size_t n = count(w[first], "the physical tag count");
         need(first + 1 + n, "the entity's physical tags");
         std::vector<int>& physicals = physicals_[{dim, tag}];
-        for (std::size_t k = 0; k < n; ++k) physicals.push_back(static_cast<int>(integer(w[first + 1 + k], "a physical tag")));
+        for (std::size_t k = 0; k < n; ++k)
+          physicals.push_back(static_cast<int>(integer(w[first + 1 + k], "a physical tag")));
         any_physical_ = any_physical_ || n > 0;
       }
     }
@@ -161,7 +196,8 @@ class GmshReader {
   void add_node(std::string_view tag_word, std::string_view x, std::string_view y, std::string_view z) {
     const long long tag = integer(tag_word, "a node tag");
     const Point p{parse_double(reader_, x, "x"), parse_double(reader_, y, "y"), parse_double(reader_, z, "z")};
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) reader_.fail("a coordinate is not finite");
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      reader_.fail("a coordinate is not finite");
     if (!node_index_.emplace(tag, static_cast<std::uint32_t>(mesh_.vertices.size())).second)
       reader_.fail("node " + std::to_string(tag) + " is defined twice");
     mesh_.vertices.push_back(p);
@@ -211,12 +247,14 @@ class GmshReader {
   std::uint32_t node(std::string_view word) const {
     const long long tag = integer(word, "a node tag");
     const auto it = node_index_.find(tag);
-    if (it == node_index_.end()) reader_.fail("element refers to node " + std::to_string(tag) + ", which $Nodes does not define");
+    if (it == node_index_.end())
+      reader_.fail("element refers to node " + std::to_string(tag) + ", which $Nodes does not define");
     return it->second;
   }
 
   // One element: its type, the refs it gets, and the words holding its nodes.
-  void add_element(long long type, const std::vector<int>& refs, const std::string_view* nodes, std::size_t node_count) {
+  void add_element(long long type, const std::vector<int>& refs, const std::string_view* nodes,
+                   std::size_t node_count) {
     const ElementType info = element_type(type);
     switch (info.kind) {
       case ElementKind::skip: return;
@@ -235,7 +273,8 @@ class GmshReader {
                    std::to_string(node_count));
     if (info.higher_order) ++higher_order_;
     if (mesh_.tetrahedra.size() + mesh_.triangles.size() >= options_.max_elements)
-      reader_.fail("more than " + std::to_string(options_.max_elements) + " elements, the limit (is the file corrupt?)");
+      reader_.fail("more than " + std::to_string(options_.max_elements) +
+                   " elements, the limit (is the file corrupt?)");
     if (info.kind == ElementKind::tetrahedron) {
       mesh_.tetrahedra.push_back({node(nodes[0]), node(nodes[1]), node(nodes[2]), node(nodes[3])});
       mesh_.tetrahedron_refs.push_back(refs.empty() ? 0 : refs.front());
@@ -303,8 +342,10 @@ class GmshReader {
     if (!report_) return;
     report_->format = MeshFormat::gmsh;
     auto& w = report_->warnings;
-    if (higher_order_) w.push_back(std::to_string(higher_order_) + " second- or higher-order element(s) reduced to their corner nodes");
-    if (quadrangles_) w.push_back(std::to_string(quadrangles_) + " quadrangle(s) skipped (they cannot be faces of tetrahedra)");
+    if (higher_order_)
+      w.push_back(std::to_string(higher_order_) + " second- or higher-order element(s) reduced to their corner nodes");
+    if (quadrangles_)
+      w.push_back(std::to_string(quadrangles_) + " quadrangle(s) skipped (they cannot be faces of tetrahedra)");
     if (unknown_) w.push_back(std::to_string(unknown_) + " element(s) of unknown types skipped");
     if (multi_physical_volumes_)
       w.push_back(std::to_string(multi_physical_volumes_) +

@@ -2,16 +2,16 @@
 
 #include <algorithm>
 #include <charconv>
-#include <iostream>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <string>
 #include <string_view>
 
+#include "../buffered_writer.hpp"
 #include "geotet/error.hpp"
 #include "geotet/text_reader.hpp"
-#include "../buffered_writer.hpp"
 
 namespace geotet {
 
@@ -43,7 +43,9 @@ class MeditTokens {
 
   std::string_view require(const char* what) {
     std::string_view w = next();
-    if (w.empty()) throw ParseError(reader_.where(), std::string("unexpected end of file; expected ") + what + " (is the file truncated?)");
+    if (w.empty())
+      throw ParseError(reader_.where(),
+                       std::string("unexpected end of file; expected ") + what + " (is the file truncated?)");
     return w;
   }
   long long integer(const char* what) { return parse_integer(reader_, require(what), what); }
@@ -106,10 +108,9 @@ void read_elements(MeditTokens& tokens, const char* section, std::size_t vertex_
 // they can be skipped in files from other tools.
 int skipped_section_width(std::string_view keyword) {
   static const std::pair<const char*, int> widths[] = {
-      {"Corners", 1},       {"RequiredVertices", 1}, {"Ridges", 1},    {"RequiredEdges", 1},
-      {"RequiredTriangles", 1}, {"Normals", 3},      {"NormalAtVertices", 2}, {"Tangents", 3},
-      {"TangentAtVertices", 2}, {"Quadrilaterals", 5}, {"Hexahedra", 9}, {"Prisms", 7},
-      {"Pyramids", 6},      {"Identifier", 0}};
+      {"Corners", 1},   {"RequiredVertices", 1}, {"Ridges", 1},   {"RequiredEdges", 1},     {"RequiredTriangles", 1},
+      {"Normals", 3},   {"NormalAtVertices", 2}, {"Tangents", 3}, {"TangentAtVertices", 2}, {"Quadrilaterals", 5},
+      {"Hexahedra", 9}, {"Prisms", 7},           {"Pyramids", 6}, {"Identifier", 0}};
   for (const auto& [name, width] : widths)
     if (keyword == name) return width;
   return -1;
@@ -155,7 +156,8 @@ TetMesh read_medit(std::istream& in, const std::string& label, const MeshReadOpt
         mesh.vertex_refs.push_back(tokens.reference());
       }
     } else if (word == "Triangles") {
-      read_elements<3>(tokens, "Triangles", mesh.vertices.size(), options.max_elements, mesh.triangles, mesh.triangle_refs);
+      read_elements<3>(tokens, "Triangles", mesh.vertices.size(), options.max_elements, mesh.triangles,
+                       mesh.triangle_refs);
     } else if (word == "Tetrahedra") {
       read_elements<4>(tokens, "Tetrahedra", mesh.vertices.size(), options.max_elements, mesh.tetrahedra,
                        mesh.tetrahedron_refs);
@@ -173,7 +175,8 @@ TetMesh read_medit(std::istream& in, const std::string& label, const MeshReadOpt
                            "; GeoTet reads Vertices, Edges, Triangles and Tetrahedra (and skips the usual others)");
     }
   }
-  if (!seen_end && mesh.vertices.empty()) throw ParseError(tokens.reader().where(), "no Vertices section; the file is truncated or not a mesh");
+  if (!seen_end && mesh.vertices.empty())
+    throw ParseError(tokens.reader().where(), "no Vertices section; the file is truncated or not a mesh");
   return mesh;
 }
 

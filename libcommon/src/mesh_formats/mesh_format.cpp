@@ -18,9 +18,11 @@ const char* to_string(MeshFormat format) {
 namespace {
 
 // --input-format names and file extensions alike.
-constexpr std::pair<const char*, MeshFormat> kFormatNames[] = {
-    {"mesh", MeshFormat::medit}, {"medit", MeshFormat::medit}, {"msh", MeshFormat::gmsh},
-    {"gmsh", MeshFormat::gmsh},  {"vtu", MeshFormat::vtu}};
+constexpr std::pair<const char*, MeshFormat> kFormatNames[] = {{"mesh", MeshFormat::medit},
+                                                               {"medit", MeshFormat::medit},
+                                                               {"msh", MeshFormat::gmsh},
+                                                               {"gmsh", MeshFormat::gmsh},
+                                                               {"vtu", MeshFormat::vtu}};
 
 MeshFormat format_named(const std::string& lower_name) {
   for (const auto& [name, format] : kFormatNames)

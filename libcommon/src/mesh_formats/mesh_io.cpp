@@ -20,7 +20,8 @@ std::string read_all(std::istream& in) { return std::string(std::istreambuf_iter
 
 }  // namespace
 
-TetMesh read_any_mesh(const std::string& path, MeshFormat format, const MeshReadOptions& options, MeshReadReport* report) {
+TetMesh read_any_mesh(const std::string& path, MeshFormat format, const MeshReadOptions& options,
+                      MeshReadReport* report) {
   if (format == MeshFormat::automatic) format = mesh_format_from_path(path);
   const bool from_stdin = path == "-";
   const std::string label = from_stdin ? "<stdin>" : path;
@@ -49,8 +50,9 @@ TetMesh read_any_mesh(const std::string& path, MeshFormat format, const MeshRead
     }
     format = mesh_format_from_content(head);
     if (format == MeshFormat::automatic)
-      throw ParseError(label, "cannot tell the mesh format (not Medit 'MeshVersionFormatted', Gmsh '$MeshFormat' or "
-                              "VTK XML); name the file .mesh, .msh or .vtu, or give --input-format");
+      throw ParseError(label,
+                       "cannot tell the mesh format (not Medit 'MeshVersionFormatted', Gmsh '$MeshFormat' or "
+                       "VTK XML); name the file .mesh, .msh or .vtu, or give --input-format");
   }
   if (report) report->format = format;
   MeshReadOptions sized = options;

@@ -1,9 +1,9 @@
 #include "geotet/vtu.hpp"
 
+#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
-#include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -31,10 +31,10 @@
 #include <optional>
 #include <sstream>
 
+#include "../formats/vtk_size_checks.hpp"
 #include "geotet/error.hpp"
 #include "geotet/mesh_topology.hpp"
 #include "geotet/text_reader.hpp"
-#include "../formats/vtk_size_checks.hpp"
 
 namespace geotet {
 
@@ -46,7 +46,8 @@ class VtkErrors : public vtkCommand {
  public:
   static VtkErrors* New() { return new VtkErrors; }
   void Execute(vtkObject*, unsigned long event, void* data) override {
-    if (event == vtkCommand::ErrorEvent && data && messages.size() < 4) messages.emplace_back(static_cast<const char*>(data));
+    if (event == vtkCommand::ErrorEvent && data && messages.size() < 4)
+      messages.emplace_back(static_cast<const char*>(data));
   }
   // The first message without VTK's "ERROR: In file, line N" and "vtkClass (0x..): " parts.
   std::string first() const {
@@ -72,7 +73,9 @@ class VtkErrors : public vtkCommand {
 class QuietVtk {
  public:
   QuietVtk()
-      : lock_(mutex()), window_(vtkOutputWindow::GetInstance()), mode_(window_->GetDisplayMode()),
+      : lock_(mutex()),
+        window_(vtkOutputWindow::GetInstance()),
+        mode_(window_->GetDisplayMode()),
         verbosity_(vtkLogger::GetCurrentVerbosityCutoff()) {
     window_->SetDisplayModeToNever();
     vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
@@ -143,7 +146,8 @@ vtkNew<vtkPoints> points_of(const TetMesh& mesh, const std::vector<std::uint32_t
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(static_cast<vtkIdType>(vertices.size()));
-  for (std::size_t i = 0; i < vertices.size(); ++i) points->SetPoint(static_cast<vtkIdType>(i), mesh.vertices[vertices[i]].data());
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    points->SetPoint(static_cast<vtkIdType>(i), mesh.vertices[vertices[i]].data());
   return points;
 }
 
@@ -213,8 +217,17 @@ std::vector<std::uint32_t> compact(const std::vector<std::array<std::uint32_t, N
 
 bool is_integer_type(int type) {
   switch (type) {
-    case VTK_CHAR: case VTK_SIGNED_CHAR: case VTK_UNSIGNED_CHAR: case VTK_SHORT: case VTK_UNSIGNED_SHORT: case VTK_INT:
-    case VTK_UNSIGNED_INT: case VTK_LONG: case VTK_UNSIGNED_LONG: case VTK_LONG_LONG: case VTK_UNSIGNED_LONG_LONG:
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+    case VTK_UNSIGNED_CHAR:
+    case VTK_SHORT:
+    case VTK_UNSIGNED_SHORT:
+    case VTK_INT:
+    case VTK_UNSIGNED_INT:
+    case VTK_LONG:
+    case VTK_UNSIGNED_LONG:
+    case VTK_LONG_LONG:
+    case VTK_UNSIGNED_LONG_LONG:
     case VTK_ID_TYPE: return true;
     default: return false;
   }
@@ -233,7 +246,8 @@ vtkDataArray* find_cell_array(vtkUnstructuredGrid& grid, std::initializer_list<c
   for (const char* wanted : keys)
     for (int i = 0; cell_data && i < cell_data->GetNumberOfArrays(); ++i) {
       vtkDataArray* a = cell_data->GetArray(i);
-      if (a && a->GetNumberOfComponents() == 1 && is_integer_type(a->GetDataType()) && array_key(a->GetName()) == wanted)
+      if (a && a->GetNumberOfComponents() == 1 && is_integer_type(a->GetDataType()) &&
+          array_key(a->GetName()) == wanted)
         return a;
     }
   return nullptr;
@@ -242,7 +256,8 @@ vtkDataArray* find_cell_array(vtkUnstructuredGrid& grid, std::initializer_list<c
 // An id stored in a VTK array of any type, as an int; none when it is not one
 // (a cast of a NaN or of a value out of range would be undefined).
 std::optional<int> int_id(double value) {
-  if (!(value >= std::numeric_limits<int>::min() && value <= std::numeric_limits<int>::max()) || value != std::floor(value))
+  if (!(value >= std::numeric_limits<int>::min() && value <= std::numeric_limits<int>::max()) ||
+      value != std::floor(value))
     return std::nullopt;
   return static_cast<int>(value);
 }
@@ -298,8 +313,9 @@ VtuSummary write_vtu(const std::string& path, const TetMesh& mesh, const VtuWrit
   for (std::size_t i = 0; i < tets.size(); ++i) {
     for (std::uint32_t v : mesh.tetrahedra[i])
       if (v >= mesh.vertices.size())
-        throw RejectedError("tetrahedron " + std::to_string(i + 1), "refers to vertex " + std::to_string(v + 1) +
-                                                                         ", the mesh has " + std::to_string(mesh.vertices.size()));
+        throw RejectedError(
+            "tetrahedron " + std::to_string(i + 1),
+            "refers to vertex " + std::to_string(v + 1) + ", the mesh has " + std::to_string(mesh.vertices.size()));
     const TetSign sign = tetrahedron_sign(mesh, mesh.tetrahedra[i]);
     summary.reoriented_cells += sign == TetSign::negative;
     summary.flat_cells += sign == TetSign::flat;
@@ -361,8 +377,9 @@ VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool
     for (std::size_t i = 0; i < triangles.size(); ++i)
       for (std::uint32_t v : triangles[i])
         if (v >= mesh.vertices.size())
-          throw RejectedError("triangle " + std::to_string(i + 1), "refers to vertex " + std::to_string(v + 1) +
-                                                                      ", the mesh has " + std::to_string(mesh.vertices.size()));
+          throw RejectedError(
+              "triangle " + std::to_string(i + 1),
+              "refers to vertex " + std::to_string(v + 1) + ", the mesh has " + std::to_string(mesh.vertices.size()));
     for (int ref : refs) surface_names.emplace(ref, "");
     for (auto& [id, name] : surface_names) {
       const auto it = mesh.surface_names.find(id);
@@ -401,15 +418,17 @@ TetMesh read_vtu(const std::string& content, const std::string& label, const Mes
   }
   vtkUnstructuredGrid* grid = reader->GetOutput();
   if (!errors->messages.empty() || !grid)
-    throw ParseError(label, "VTK cannot read the file: " +
-                                (errors->messages.empty() ? std::string("no unstructured grid in it") : errors->first()) +
-                                " (is it a complete VTK XML UnstructuredGrid file?)");
+    throw ParseError(label,
+                     "VTK cannot read the file: " +
+                         (errors->messages.empty() ? std::string("no unstructured grid in it") : errors->first()) +
+                         " (is it a complete VTK XML UnstructuredGrid file?)");
   const vtkIdType point_count = grid->GetNumberOfPoints();
   const vtkIdType cell_count = grid->GetNumberOfCells();
   if (static_cast<unsigned long long>(point_count) > options.max_elements ||
       static_cast<unsigned long long>(cell_count) > options.max_elements)
-    throw ParseError(label, "the grid has " + std::to_string(point_count) + " points and " + std::to_string(cell_count) +
-                                " cells, more than the limit of " + std::to_string(options.max_elements));
+    throw ParseError(label, "the grid has " + std::to_string(point_count) + " points and " +
+                                std::to_string(cell_count) + " cells, more than the limit of " +
+                                std::to_string(options.max_elements));
   TetMesh mesh;
   mesh.vertices.resize(static_cast<std::size_t>(point_count));
   mesh.vertex_refs.assign(mesh.vertices.size(), 0);
@@ -418,9 +437,9 @@ TetMesh read_vtu(const std::string& content, const std::string& label, const Mes
     for (double c : mesh.vertices[static_cast<std::size_t>(i)])
       if (!std::isfinite(c)) throw ParseError(label + ": point " + std::to_string(i), "a coordinate is not finite");
   }
-  vtkDataArray* material = find_cell_array(*grid, {"materialids", "materialid", "meditref", "gmshphysical",
-                                                   "cellentityids", "subdomainids", "subdomainid", "subdomain",
-                                                   "regionids", "regionid"});
+  vtkDataArray* material =
+      find_cell_array(*grid, {"materialids", "materialid", "meditref", "gmshphysical", "cellentityids", "subdomainids",
+                              "subdomainid", "subdomain", "regionids", "regionid"});
   vtkDataArray* surface = find_cell_array(*grid, {"surfaceids", "surfaceid"});
   if (!surface) surface = material;
   std::size_t skipped = 0, quadratic = 0;
@@ -428,8 +447,9 @@ TetMesh read_vtu(const std::string& content, const std::string& label, const Mes
   for (vtkIdType c = 0; c < cell_count; ++c) {
     const int type = grid->GetCellType(c);
     grid->GetCellPoints(c, ids);
-    const std::size_t corners = type == VTK_TETRA || type == VTK_QUADRATIC_TETRA ? 4
-                                : type == VTK_TRIANGLE || type == VTK_QUADRATIC_TRIANGLE ? 3 : 0;
+    const std::size_t corners = type == VTK_TETRA || type == VTK_QUADRATIC_TETRA         ? 4
+                                : type == VTK_TRIANGLE || type == VTK_QUADRATIC_TRIANGLE ? 3
+                                                                                         : 0;
     if (corners == 0) {
       if (type == VTK_VERTEX || type == VTK_POLY_VERTEX || type == VTK_LINE || type == VTK_POLY_LINE ||
           type == VTK_QUADRATIC_EDGE || type == VTK_QUAD || type == VTK_POLYGON || type == VTK_EMPTY_CELL) {
@@ -437,8 +457,9 @@ TetMesh read_vtu(const std::string& content, const std::string& label, const Mes
         continue;
       }
       throw RejectedError(label + ": cell " + std::to_string(c),
-                          "cell type " + std::to_string(type) + " is not supported; GeoTet converts tetrahedral meshes "
-                          "(VTK_TETRA, 10) with their triangles");
+                          "cell type " + std::to_string(type) +
+                              " is not supported; GeoTet converts tetrahedral meshes "
+                              "(VTK_TETRA, 10) with their triangles");
     }
     if (ids->GetNumberOfIds() < static_cast<vtkIdType>(corners))
       throw ParseError(label + ": cell " + std::to_string(c), "the cell has too few points");
@@ -467,7 +488,8 @@ TetMesh read_vtu(const std::string& content, const std::string& label, const Mes
     if (!material && !mesh.tetrahedra.empty())
       report->warnings.push_back("no MaterialIDs-like cell array: all tetrahedra are subdomain 1");
     if (skipped) report->warnings.push_back(std::to_string(skipped) + " vertex, line or polygon cell(s) skipped");
-    if (quadratic) report->warnings.push_back(std::to_string(quadratic) + " quadratic cell(s) reduced to their corners");
+    if (quadratic)
+      report->warnings.push_back(std::to_string(quadratic) + " quadratic cell(s) reduced to their corners");
   }
   return mesh;
 }

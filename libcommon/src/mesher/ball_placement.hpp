@@ -29,9 +29,9 @@ namespace geotet::detail {
 // so that this header needs no Mesh_3; CgalAdapter.ConstantsMatchCgal55
 // compares them with CGAL's).
 namespace cgal_ball_rules {
-constexpr double kWeightModifier = 0.81;         // weight_modifier: inserted weight = weight * this
+constexpr double kWeightModifier = 0.81;        // weight_modifier: inserted weight = weight * this
 constexpr double kMinIntersectionFactor = 0.4;  // min_intersection_factor: neighbours overlap this much
-constexpr double kDistanceDivisor = 2.1;         // distance_divisor: refine_balls' shrink of meeting balls
+constexpr double kDistanceDivisor = 2.1;        // distance_divisor: refine_balls' shrink of meeting balls
 }  // namespace cgal_ball_rules
 
 // Where the placement cannot follow CGAL (the caller then runs CGAL's).
@@ -123,8 +123,8 @@ class BallPlacement {
     int start_corner = -1, end_corner = -1;  // into corners_; -1: a loop's own first ball
     bool loop = false;
     double length = 0;
-    double size = 0;        // the edge size asked for
-    double first_size = 0;  // a loop's own first ball
+    double size = 0;                              // the edge size asked for
+    double first_size = 0;                        // a loop's own first ball
     std::vector<std::pair<double, double>> caps;  // (arc length from start, size at most there)
   };
 
@@ -157,9 +157,8 @@ class BallPlacement {
     // Delaunay neighbours): a sweep along x, in corners sorted by x.
     std::vector<std::size_t> by_x(corners.size());
     for (std::size_t i = 0; i < by_x.size(); ++i) by_x[i] = i;
-    std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) {
-      return key_of(corners[a].second) < key_of(corners[b].second);
-    });
+    std::sort(by_x.begin(), by_x.end(),
+              [&](std::size_t a, std::size_t b) { return key_of(corners[a].second) < key_of(corners[b].second); });
     std::vector<double> nearest(corners.size(), std::numeric_limits<double>::infinity());  // squared
     for (std::size_t r = 0; r < by_x.size(); ++r) {
       const Point& p = corners[by_x[r]].second;
@@ -209,7 +208,8 @@ class BallPlacement {
       if (c.loop && c.start_corner < 0) {
         // As CGAL: a cycle's first ball at most a third of the distance to its middle.
         const Point middle = domain_.construct_point_on_curve(c.start, id, c.length / 2);
-        c.first_size = std::min(query_size(c.start, 1, start.second), std::sqrt(squared_distance_between(c.start, middle)) / 3);
+        c.first_size =
+            std::min(query_size(c.start, 1, start.second), std::sqrt(squared_distance_between(c.start, middle)) / 3);
       }
       if (!(c.length > 0)) throw PlacementFailed();
       curves_.push_back(std::move(c));
@@ -244,8 +244,8 @@ class BallPlacement {
     for (std::size_t ci = 0; ci < curves_.size(); ++ci) {
       const Curve& c = curves_[ci];
       const int curve = static_cast<int>(ci);
-      const std::size_t vp = c.start_corner >= 0 ? corner_ball_[c.start_corner]
-                                                 : add(c.start, square(c.first_size), 1, c.index, curve, 0);
+      const std::size_t vp =
+          c.start_corner >= 0 ? corner_ball_[c.start_corner] : add(c.start, square(c.first_size), 1, c.index, curve, 0);
       const std::size_t vq = c.loop ? vp : corner_ball_[c.end_corner];
       check_stop(0);
       sample(vp, vq, curve);
@@ -382,7 +382,8 @@ class BallPlacement {
                  static_cast<std::int64_t>(std::floor(p.z() / cell[c]))};
     };
     std::vector<std::map<Key, std::vector<std::size_t>>> grid(classes);
-    for (std::size_t b = 0; b < balls.size(); ++b) grid[size_class[b]][key(balls[b].center, size_class[b])].push_back(b);
+    for (std::size_t b = 0; b < balls.size(); ++b)
+      grid[size_class[b]][key(balls[b].center, size_class[b])].push_back(b);
     for (std::size_t a = 0; a < balls.size(); ++a)
       for (int c = size_class[a]; c < classes; ++c) {
         if (grid[c].empty()) continue;

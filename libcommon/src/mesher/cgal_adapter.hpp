@@ -38,8 +38,8 @@ template <class C3t3, class Domain, class Size>
 using Protection = CGAL::Mesh_3::Protect_edges_sizing_field<C3t3, Domain, Size>;
 
 template <class C3t3, class Domain, class Size>
-void protect_curves(C3t3& c3t3, const Domain& domain, const Size& size, double minimal_size,
-                    std::size_t max_vertices, CGAL::Mesh_error_code* error, std::atomic<bool>* stop) {
+void protect_curves(C3t3& c3t3, const Domain& domain, const Size& size, double minimal_size, std::size_t max_vertices,
+                    CGAL::Mesh_error_code* error, std::atomic<bool>* stop) {
   Protection<C3t3, Domain, Size> protection(c3t3, domain, size, minimal_size, max_vertices, error, stop);
   protection(true);
 }
@@ -169,9 +169,9 @@ struct UncheckedVerticesOf {
 }  // namespace geotet::detail::cgal_adapter
 
 // At namespace scope of the test, once per protection type.
-#define GEOTET_EXPOSE_REFINE_BALLS(Protect, VertexSet)                                                        \
-  template struct geotet::detail::cgal_adapter::ExposeMember<                                                \
-      geotet::detail::cgal_adapter::RefineBallsOf<Protect>, &Protect::refine_balls>;                         \
-  template struct geotet::detail::cgal_adapter::ExposeMember<                                                \
+#define GEOTET_EXPOSE_REFINE_BALLS(Protect, VertexSet)                                                             \
+  template struct geotet::detail::cgal_adapter::ExposeMember<geotet::detail::cgal_adapter::RefineBallsOf<Protect>, \
+                                                             &Protect::refine_balls>;                              \
+  template struct geotet::detail::cgal_adapter::ExposeMember<                                                      \
       geotet::detail::cgal_adapter::UncheckedVerticesOf<Protect, VertexSet>, &Protect::unchecked_vertices_>;
 #endif  // GEOTET_CGAL_PRIVATE_ACCESS

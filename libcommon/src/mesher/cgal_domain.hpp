@@ -39,7 +39,7 @@ using CgalDomain = CGAL::Polyhedral_complex_mesh_domain_3<K, Polyhedron>;
 // cell of the refinement) and the intersection of a facet's dual with the
 // surfaces. The mesher's templates call the *_object() functions on this
 // type, so these hide the base's. The answers are CGAL's own: the mesh is
-// the same, byte for byte (one thread); measured (bench/results/*-s4.md):
+// the same, byte for byte (one thread); measured (bench/results/*-e986ff9.md):
 // the refinement of RING A1 in 0.33 times the time, A2 0.45, the faulted
 // testdata model 0.76.
 class Domain : public CgalDomain {
@@ -124,8 +124,7 @@ class Domain : public CgalDomain {
   bool segment_is_clear(const Segment_3& s) const {
     const auto& a = s.source();
     const auto& b = s.target();
-    return locator_ &&
-           locator_->box_is_clear(geotet::Point{a.x(), a.y(), a.z()}, geotet::Point{b.x(), b.y(), b.z()});
+    return locator_ && locator_->box_is_clear(geotet::Point{a.x(), a.y(), a.z()}, geotet::Point{b.x(), b.y(), b.z()});
   }
   // The point where a segment meets a surface: the same triangle as CGAL's
   // (the tree's traversal stops at the first triangle the exact predicate
@@ -158,7 +157,6 @@ template <class Tag>
 using TriangulationOf = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Tag>::type;
 template <class Tag>
 using C3t3Of = CGAL::Mesh_complex_3_in_triangulation_3<TriangulationOf<Tag>, Domain::Corner_index, Domain::Curve_index>;
-
 
 // A round offset that brings far-away coordinates (UTM-like) near the origin;
 // zero for models already near it. Equal inputs stay equal, and a model moved
@@ -222,7 +220,6 @@ inline Polyhedron build_patch(const SurfaceComplex& complex, const PatchSource& 
   }
   return mesh;
 }
-
 
 // The domain of the complex's patches (coordinates minus `offset`), its
 // features detected (which renumbers the patches), and for each of CGAL's

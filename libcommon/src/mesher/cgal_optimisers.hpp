@@ -28,7 +28,7 @@ struct StepLimitReached {};
 struct StepCounter {
   std::size_t steps = 0;
   std::size_t first_queue = 0;
-  std::size_t limit = 0;           // 0: per_first_queue times the first queue size
+  std::size_t limit = 0;  // 0: per_first_queue times the first queue size
   std::size_t per_first_queue = 0;
   LiveCounts* live = nullptr;  // for the progress ticker; may be null
   void step(std::size_t queue) {
@@ -71,7 +71,7 @@ CGAL::Mesh_optimization_return_code with_step_limit(const char* name, StepCounte
 
 template <class C3t3>
 CGAL::Mesh_optimization_return_code exude_sequential(C3t3& c3t3, double time_limit, const OptimiserSettings& settings,
-                                                    const MessageCallback& note, LiveCounts* live) {
+                                                     const MessageCallback& note, LiveCounts* live) {
   const cgal_adapter::SliverCriterion<C3t3> criterion(settings.sliver_bound, c3t3.triangulation());
   cgal_adapter::Exuder<C3t3, ExudeVisitor<C3t3>> exuder(c3t3, criterion);
   exuder.set_time_limit(time_limit);
@@ -79,23 +79,26 @@ CGAL::Mesh_optimization_return_code exude_sequential(C3t3& c3t3, double time_lim
   counter.limit = static_cast<std::size_t>(std::max(0, settings.max_iterations));
   counter.per_first_queue = kExudeStepsPerQueued;
   counter.live = live;
-  return with_step_limit("exude", counter, [&] { return exuder(ExudeVisitor<C3t3>{&counter}); }, note);
+  return with_step_limit(
+      "exude", counter, [&] { return exuder(ExudeVisitor<C3t3>{&counter}); }, note);
 }
 
 template <class C3t3, class Domain>
 CGAL::Mesh_optimization_return_code perturb_sequential(C3t3& c3t3, const Domain& domain, double time_limit,
-                                                      const OptimiserSettings& settings, const MessageCallback& note,
-                                                      LiveCounts* live) {
+                                                       const OptimiserSettings& settings, const MessageCallback& note,
+                                                       LiveCounts* live) {
   const cgal_adapter::SliverCriterion<C3t3> criterion(settings.sliver_bound, c3t3.triangulation());
   cgal_adapter::Perturber<C3t3, Domain, PerturbVisitor<C3t3>> perturber(c3t3, domain, criterion);
   cgal_adapter::add_default_perturbations(perturber, c3t3, domain, criterion);  // as perturb_mesh_3
   perturber.set_time_limit(time_limit);
   StepCounter counter;
   counter.live = live;
-  counter.limit = settings.max_iterations > 0 ? static_cast<std::size_t>(settings.max_iterations)
-                                              : std::max(kMinOptimiserSteps, kPerturbStepsPerVertex *
-                                                                                 c3t3.triangulation().number_of_vertices());
-  const auto code = with_step_limit("perturb", counter, [&] { return perturber(PerturbVisitor<C3t3>{&counter}); }, note);
+  counter.limit =
+      settings.max_iterations > 0
+          ? static_cast<std::size_t>(settings.max_iterations)
+          : std::max(kMinOptimiserSteps, kPerturbStepsPerVertex * c3t3.triangulation().number_of_vertices());
+  const auto code = with_step_limit(
+      "perturb", counter, [&] { return perturber(PerturbVisitor<C3t3>{&counter}); }, note);
   // The perturber clears its cache of sliver values when it ends normally.
   if (code == CGAL::MAX_ITERATION_NUMBER_REACHED) cgal_adapter::reset_sliver_cache(c3t3, domain);
   return code;

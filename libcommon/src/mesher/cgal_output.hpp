@@ -79,8 +79,8 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
       const SurfaceIndex::Hit near = run.index.closest(centre);
       const TriangleRef& r = run.index.triangles()[near.triangle];
       const Triangle& input = triangle_at(run.complex, r);
-      const Point input_normal = area_normal(run.complex.vertices[input[0]], run.complex.vertices[input[1]],
-                                             run.complex.vertices[input[2]]);
+      const Point input_normal =
+          area_normal(run.complex.vertices[input[0]], run.complex.vertices[input[1]], run.complex.vertices[input[2]]);
       flip = dot(normal, input_normal) < 0;
     }
     if (flip) std::swap(tri[1], tri[2]);

@@ -126,7 +126,8 @@ inline SizeTables make_size_tables(const Domain& domain, const SizingPlan& plan,
     if (plan.edge_size) {
       size = *plan.edge_size;
     } else {
-      for (int pid : domain.get_incidences(c)) size = std::min(size, SizeTables::lookup(sizes.facet_size, pid, sizes.fallback));
+      for (int pid : domain.get_incidences(c))
+        size = std::min(size, SizeTables::lookup(sizes.facet_size, pid, sizes.fallback));
       if (!std::isfinite(size)) size = sizes.fallback;
     }
     sizes.curve[c] = size;

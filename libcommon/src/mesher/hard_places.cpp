@@ -58,11 +58,11 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
   // A kind of place: one warning with its count and its worst places (the
   // smallest angle, gap or length); each place is also a note (-v).
   struct Kind {
-    std::string what;         // "feature corners where ...", plural
-    std::string what_one;     // the same for one place
-    std::string consequence;  // what it does to the mesh, from the worst place
+    std::string what;                                            // "feature corners where ...", plural
+    std::string what_one;                                        // the same for one place
+    std::string consequence;                                     // what it does to the mesh, from the worst place
     std::vector<std::pair<const Problem*, std::string>> places;  // with the value as shown
-    std::size_t unseen = 0;   // past what the validator kept
+    std::size_t unseen = 0;                                      // past what the validator kept
   };
   std::vector<Kind> kinds;
   auto kind_of = [&kinds](const std::string& what, const std::string& what_one) -> Kind& {
@@ -70,7 +70,8 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
       if (k.what == what) return k;
     return kinds.emplace_back(Kind{what, what_one, {}, {}, 0});
   };
-  for (const Check check : {Check::feature_corner, Check::close_curves, Check::near_tangent, Check::short_feature_edge}) {
+  for (const Check check :
+       {Check::feature_corner, Check::close_curves, Check::near_tangent, Check::short_feature_edge}) {
     Kind* last = nullptr;
     for (const Problem& p : report[check].problems) {
       const double size = size_near(p);
@@ -92,9 +93,10 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
         kind = &kind_of("feature corners where curves meet" + under, "feature corner where curves meet" + under);
         value = format_fixed(p.value, 2) + " degrees";
         if (sharpest == &p)
-          kind->consequence = "within " + format_number(reach) + " of the sharpest corner the curves are closer than the curve size " +
-                              format_number(size) + ", so protection shrinks to the floor " +
-                              format_number(plan.edge_min_size) + " there and slivers are likely (--edge-min-size sets the floor)";
+          kind->consequence =
+              "within " + format_number(reach) + " of the sharpest corner the curves are closer than the curve size " +
+              format_number(size) + ", so protection shrinks to the floor " + format_number(plan.edge_min_size) +
+              " there and slivers are likely (--edge-min-size sets the floor)";
       } else if (check == Check::close_curves) {
         if (p.value >= size) continue;  // the validator's distance is the largest size anywhere
         m += "feature curves run " + format_number(p.value) + " apart, closer than the curve size " +
@@ -114,14 +116,16 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
         const std::string closer = " closer than twice the protecting-ball floor " + format_number(plan.edge_min_size);
         kind = &kind_of("pairs of feature curves" + closer, "pair of feature curves" + closer);
         value = format_number(p.value) + " apart";
-        kind->consequence = "the two curves' balls overlap there and protection may not finish (trim the curves, "
-                            "or a smaller --edge-min-size)";
+        kind->consequence =
+            "the two curves' balls overlap there and protection may not finish (trim the curves, "
+            "or a smaller --edge-min-size)";
       } else if (check == Check::near_tangent) {
         // The wedge is thinner than the size within h / (2 sin(a/2)) of the junction, like a corner.
         places.angle_bound.push_back({p.where, size / (2 * std::sin(p.value * M_PI / 360))});
         m += "surfaces meet at " + format_fixed(p.value, 2) +
              " degrees along a junction: no tetrahedron in that wedge can have a dihedral angle above it";
-        kind = &kind_of("junctions where surfaces meet at small angles", "junction where surfaces meet at a small angle");
+        kind =
+            &kind_of("junctions where surfaces meet at small angles", "junction where surfaces meet at a small angle");
         value = format_fixed(p.value, 2) + " degrees";
         kind->consequence = "no tetrahedron in such a wedge can have a dihedral angle above the surfaces' angle";
       } else {
@@ -168,9 +172,9 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
                               "): protection and the mesh get as fine as half the gap there (-v lists them)");
   if (closest) places.closest_curves = closest->value;
   if (sharpest)
-    places.protection_summary += std::to_string(corners) + " feature corner" + (corners == 1 ? "" : "s") +
-                                 " under " + format_fixed(options.corner_angle, 0) + " degrees (smallest " + format_fixed(sharpest->value, 2) + " at " +
-                                 format_point(sharpest->where) + ")";
+    places.protection_summary += std::to_string(corners) + " feature corner" + (corners == 1 ? "" : "s") + " under " +
+                                 format_fixed(options.corner_angle, 0) + " degrees (smallest " +
+                                 format_fixed(sharpest->value, 2) + " at " + format_point(sharpest->where) + ")";
   if (closest)
     places.protection_summary += std::string(sharpest ? ", " : "") + std::to_string(close) + " pair" +
                                  (close == 1 ? "" : "s") + " of close curves (closest " +

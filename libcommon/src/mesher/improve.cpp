@@ -18,9 +18,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include "flat_map.hpp"
 #include "geotet/geometry.hpp"
 #include "geotet/topology.hpp"
-#include "flat_map.hpp"
 #include "surface_index.hpp"
 
 namespace geotet {
@@ -117,7 +117,8 @@ class Improver {
  public:
   Improver(TetMesh& mesh, const SurfaceIndex* surfaces, const ImproveOptions& options)
       : mesh_(mesh),
-        points_(std::move(mesh.vertices)),  // moved, not copied (0.01-0.02 s at 250k tetrahedra); write_back returns them
+        points_(
+            std::move(mesh.vertices)),  // moved, not copied (0.01-0.02 s at 250k tetrahedra); write_back returns them
         surfaces_(surfaces),
         options_(options),
         max_angle_scale_(options.target_angle / (180 - options.max_angle)) {
@@ -301,8 +302,10 @@ class Improver {
         for (int i = 0; i < 4; ++i) {
           std::uint32_t b = k[(i + 1) & 3], c = k[(i + 2) & 3], d = k[(i + 3) & 3];
           if (b != a && c != a && d != a) continue;  // the face opposite a
-          if (b == a) b = d;
-          else if (c == a) c = d;
+          if (b == a)
+            b = d;
+          else if (c == a)
+            c = d;
           if (b > c) std::swap(b, c);
           if (b > a) uses.push_back({b, c, refs_[t]});
         }
@@ -578,7 +581,8 @@ class Improver {
       const double r = tet_radius_ratio(q[0], q[1], q[2], q[3]);
       s.worst_ratio = std::min(s.worst_ratio, r);
       s.ratio_sum += r;
-      if (r < kShapeCheckedBelow) s.worst_shape = std::min(s.worst_shape, shape_from(dihedral_extremes(q[0], q[1], q[2], q[3])));
+      if (r < kShapeCheckedBelow)
+        s.worst_shape = std::min(s.worst_shape, shape_from(dihedral_extremes(q[0], q[1], q[2], q[3])));
       if (r <= 0) break;
     }
     return s;
@@ -595,8 +599,8 @@ class Improver {
       const Point a = points_[k[1]] - o, b = points_[k[2]] - o, c = points_[k[3]] - o;
       const double det = dot(a, cross(b, c));
       if (!(det > 0)) return std::nullopt;
-      const Point centre = o + (1.0 / (2 * det)) * (dot(a, a) * cross(b, c) + dot(b, b) * cross(c, a) +
-                                                  dot(c, c) * cross(a, b));
+      const Point centre =
+          o + (1.0 / (2 * det)) * (dot(a, a) * cross(b, c) + dot(b, b) * cross(c, a) + dot(c, c) * cross(a, b));
       sum = sum + det * centre;
       weight += det;
     }
@@ -651,8 +655,10 @@ class Improver {
       check_stop();
       publish("bulk flips", i, poor.size());
       if (!alive_[t] || quality(t) >= kBulkScale * bound) continue;
-      if (try_edge_removals(t)) ++flips, ++report.bulk_edge_removals;
-      else if (try_face_flips(t)) ++flips, ++report.bulk_face_flips;
+      if (try_edge_removals(t))
+        ++flips, ++report.bulk_edge_removals;
+      else if (try_face_flips(t))
+        ++flips, ++report.bulk_face_flips;
     }
     bulk_mode_ = false;
     std::fill(quality_.begin(), quality_.end(), kUnknown);
@@ -733,9 +739,7 @@ class Improver {
     const Tetrahedron k = tets_[t];
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
-        if (surface_edges_.contains(edge_key(k[i], k[j])) == on_surface &&
-            remove_edge(k[i], k[j]))
-          return true;
+        if (surface_edges_.contains(edge_key(k[i], k[j])) == on_surface && remove_edge(k[i], k[j])) return true;
     return false;
   }
 
@@ -754,8 +758,7 @@ class Improver {
       const std::size_t* f1 = surface_faces_.find(FaceKey(a, b, other[1]));
       faces += (f0 != nullptr) + (f1 != nullptr);
       if (!f0 || !f1) continue;
-      if (mesh_.triangle_refs[*f0] != mesh_.triangle_refs[*f1] || found != around.size())
-        return around.size();
+      if (mesh_.triangle_refs[*f0] != mesh_.triangle_refs[*f1] || found != around.size()) return around.size();
       double longest = 0;
       const Tetrahedron& k = tets_[around[i]];
       for (int x = 0; x < 4; ++x)
@@ -1089,17 +1092,17 @@ class Improver {
   std::vector<int> refs_;
   std::vector<char> alive_;
   mutable std::vector<double> quality_;  // quality(t) once known, else kUnknown
-  std::vector<char> removed_;  // vertices contracted away
+  std::vector<char> removed_;            // vertices contracted away
   std::vector<std::vector<std::uint32_t>> incident_;
   std::vector<Freedom> freedom_;
   std::vector<Point> axis_;
-  std::vector<int> surface_;           // curved vertices: the 1-based surface they stay on,
-  std::vector<std::uint32_t> part_;    // and its part
+  std::vector<int> surface_;                        // curved vertices: the 1-based surface they stay on,
+  std::vector<std::uint32_t> part_;                 // and its part
   mutable std::vector<std::uint32_t> on_triangle_;  // curved vertices: the input triangle place() last used
-  EdgeSet surface_edges_{kNoEdge};  // edges of surface triangles and feature curves
-  EdgeSet curve_edges_{kNoEdge};    // edges of feature curves
+  EdgeSet surface_edges_{kNoEdge};                  // edges of surface triangles and feature curves
+  EdgeSet curve_edges_{kNoEdge};                    // edges of feature curves
   detail::FlatMap<FaceKey, std::size_t, FaceHash> surface_faces_{kNoFace};  // -> index in mesh_.triangles
-  std::size_t surface_diagonals_ = 0;  // flat tetrahedra taken off a surface
+  std::size_t surface_diagonals_ = 0;                                       // flat tetrahedra taken off a surface
   bool bulk_mode_ = false;  // shape_angle is the radius ratio (scaled), for the bulk's flips
 };
 

@@ -12,8 +12,14 @@ std::string short_count(double n) {
   char text[32];
   const double scale = n < 1e3 ? 1 : n < 1e6 ? 1e3 : 1e6;
   const double x = n / scale;
-  std::snprintf(text, sizeof text, scale == 1 || x >= 100 ? "%.0f%s" : x >= 10 ? "%.1f%s" : "%.2f%s", x,
-                scale == 1 ? "" : scale == 1e3 ? "k" : "M");
+  std::snprintf(text, sizeof text,
+                scale == 1 || x >= 100 ? "%.0f%s"
+                : x >= 10              ? "%.1f%s"
+                                       : "%.2f%s",
+                x,
+                scale == 1     ? ""
+                : scale == 1e3 ? "k"
+                               : "M");
   return text;
 }
 std::string seconds_text(double s) {

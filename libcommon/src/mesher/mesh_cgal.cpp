@@ -39,11 +39,8 @@ namespace geotet::detail {
 
 namespace {
 
-
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 const char* outcome_name(CGAL::Mesh_optimization_return_code code) {
   switch (code) {
@@ -95,7 +92,8 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   const LiveSampler sampler{run.live_progress ? &live : nullptr, [&c3t3](LiveCounts& counts) {
                               const Tr& tr = c3t3.triangulation();
                               if constexpr (parallel)
-                                counts.vertices.store(cgal_adapter::approximate_vertex_count(tr), std::memory_order_relaxed);
+                                counts.vertices.store(cgal_adapter::approximate_vertex_count(tr),
+                                                      std::memory_order_relaxed);
                               else
                                 counts.vertices.store(tr.number_of_vertices(), std::memory_order_relaxed);
                               counts.tetrahedra.store(c3t3.number_of_cells_in_complex(), std::memory_order_relaxed);
@@ -116,8 +114,8 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
       placement = protect_placed(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices, &error,
                                  &run.stop, &live);
     if (!placement.placed)
-      cgal_adapter::protect_curves(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices,
-                                   &error, &run.stop);
+      cgal_adapter::protect_curves(c3t3, domain, EdgeSize{&sizes}, run.plan.edge_min_size, options.max_vertices, &error,
+                                   &run.stop);
   }
   // After CGAL's own ball placement, a radius-edge bound under 3 let CGAL 5.5
   // leave surface triangles with a vertex off the surface (measured on the
@@ -129,10 +127,10 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   if (radius_edge != options.radius_edge && run.note)
     run.note("refinement: radius-edge bound " + format_number(radius_edge) + " after CGAL's ball placement (not " +
              format_number(options.radius_edge) + ")");
-  const Criteria criteria(typename Criteria::Edge_criteria(EdgeSize{&sizes}),
-                          typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes, &sampler},
-                                                            FacetDistance{&sizes}),
-                          typename Criteria::Cell_criteria(radius_edge, CellSize{&sizes, &grading, &sampler}));
+  const Criteria criteria(
+      typename Criteria::Edge_criteria(EdgeSize{&sizes}),
+      typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes, &sampler}, FacetDistance{&sizes}),
+      typename Criteria::Cell_criteria(radius_edge, CellSize{&sizes, &grading, &sampler}));
   if (run.note) {
     const std::string layout = std::to_string(placement.balls) + " balls laid out in " +
                                std::to_string(placement.rounds) + " rounds, " + std::to_string(placement.special) +
@@ -170,12 +168,13 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   // curved surfaces. The second refinement's rescan costs about a second on
   // A1.)
   live.reset();
-  auto refinement_ticker = std::make_unique<PhaseTicker>(run.live_progress, run.progress, "refinement", live, run.plan.expected_vertices,
-                                                         phase_limit("refinement"));
+  auto refinement_ticker = std::make_unique<PhaseTicker>(run.live_progress, run.progress, "refinement", live,
+                                                         run.plan.expected_vertices, phase_limit("refinement"));
   if (grading.rate > 0) {
-    refine(Criteria(typename Criteria::Edge_criteria(EdgeSize{&sizes}),
-                    typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes, &sampler}, FacetDistance{&sizes}),
-                    typename Criteria::Cell_criteria(0, 0.0)));
+    refine(Criteria(
+        typename Criteria::Edge_criteria(EdgeSize{&sizes}),
+        typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes, &sampler}, FacetDistance{&sizes}),
+        typename Criteria::Cell_criteria(0, 0.0)));
     grading.field = surface_size_field(c3t3, grading.rate);
   }
   refine(criteria);

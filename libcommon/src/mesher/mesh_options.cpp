@@ -19,8 +19,8 @@ void check_mesh_options(const MeshOptions& options) {
   // A finite number from lo to hi, or the option's error saying why.
   auto within = [](const std::string& option, double value, double lo, double hi, const std::string& why) {
     if (!(value >= lo && value <= hi))
-      throw Error(option, "got " + format_number(value) + ", expected " + format_number(lo) + " to " +
-                              format_number(hi) + why);
+      throw Error(option,
+                  "got " + format_number(value) + ", expected " + format_number(lo) + " to " + format_number(hi) + why);
   };
   auto size = [](const std::string& option, double value) {
     if (!(value > 0) || !std::isfinite(value))
@@ -43,11 +43,14 @@ void check_mesh_options(const MeshOptions& options) {
   if (!(options.improvement.target_angle > 0 && options.improvement.target_angle < 70))
     throw Error("--improve-angle", "must be between 0 and 70 degrees (a regular tetrahedron has 70.5), such as 12");
   if (!(options.improvement.max_angle > 70.6 && options.improvement.max_angle < 180))
-    throw Error("--improve-max-angle", "must be between 70.6 and 180 degrees (a regular tetrahedron has 70.5), such as 160");
+    throw Error("--improve-max-angle",
+                "must be between 70.6 and 180 degrees (a regular tetrahedron has 70.5), such as 160");
   within("--improve-passes", options.improvement.max_passes, 0, 1e6, "");
   within("--smooth", options.improvement.smoothing_sweeps, 0, 1000, " sweeps (0: no bulk stage)");
   for (const auto& [name, o] : {std::pair<const char*, const OptimiserSettings*>{"odt", &options.odt},
-                                {"lloyd", &options.lloyd}, {"perturb", &options.perturb}, {"exude", &options.exude}}) {
+                                {"lloyd", &options.lloyd},
+                                {"perturb", &options.perturb},
+                                {"exude", &options.exude}}) {
     const std::string option = std::string("--") + name;
     within(option + "-time", o->time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
     within(option + (o == &options.odt || o == &options.lloyd ? "-iterations" : "-steps"), o->max_iterations, 0,
@@ -62,8 +65,9 @@ void check_mesh_options(const MeshOptions& options) {
   within("--time-limit", options.time_limit, 0, kLongestTimeLimit, " seconds (0: none)");
   for (const auto& [phase, limit] : options.phase_time_limits) {
     if (std::find(kBudgetedPhases.begin(), kBudgetedPhases.end(), phase) == kBudgetedPhases.end())
-      throw Error("--time-limit " + phase, "no such phase; the phases with a time limit are protection, "
-                                           "refinement and improve (the optimisers have --odt-time and the like)");
+      throw Error("--time-limit " + phase,
+                  "no such phase; the phases with a time limit are protection, "
+                  "refinement and improve (the optimisers have --odt-time and the like)");
     within("--time-limit " + phase, limit, 0, kLongestTimeLimit, " seconds (0: none)");
   }
   if (!(options.max_memory >= 0 || options.max_memory == -1) || !std::isfinite(options.max_memory))

@@ -168,8 +168,9 @@ std::string stop_explanation(const detail::MeshStopped& stopped, const Watchdog&
     why = "the time limit of " + format_fixed(options.time_limit, 0) + " s was reached (--time-limit)";
   if (stopped.phase == "protection") {
     // CGAL 5.5's protection shrinks balls where curves come close and may not finish there.
-    why += "; CGAL's protection of the feature curves shrinks its balls where curves meet at small angles or "
-           "run close together";
+    why +=
+        "; CGAL's protection of the feature curves shrinks its balls where curves meet at small angles or "
+        "run close together";
     if (!places.protection_summary.empty()) why += ", as at the hard places above: " + places.protection_summary;
     // A larger floor ends the shrinking at corners; above half the gap of two
     // close curves their balls would overlap, so it stays below that.
@@ -202,9 +203,9 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // A memory budget under what the process holds already (the model read,
   // the libraries loaded) is a budget no run fits, not a mesh too large.
   if (const double budget = memory_budget(options.max_memory), held = resident_bytes(); budget > 0 && held >= budget)
-    throw Error("--max-memory", format_number(budget / (1024 * 1024)) + " MB is below the " +
-                                    format_number(held / (1024 * 1024)) +
-                                    " MB geo-mesh holds before meshing (the model read); ask for much more, such as 4G");
+    throw Error("--max-memory",
+                format_number(budget / (1024 * 1024)) + " MB is below the " + format_number(held / (1024 * 1024)) +
+                    " MB geo-mesh holds before meshing (the model read); ask for much more, such as 4G");
 
   // --threads bounds every parallel loop of the run, ours and CGAL's.
   const int threads = detail::thread_count(options);
@@ -224,8 +225,11 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   auto phase_start = std::chrono::steady_clock::now();
   auto record = [&](const char* name) {
     const auto now = std::chrono::steady_clock::now();
-    result.phases.push_back({name, std::chrono::duration<double>(now - phase_start).count(),
-                             result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}});
+    result.phases.push_back({name,
+                             std::chrono::duration<double>(now - phase_start).count(),
+                             result.mesh.vertices.size(),
+                             result.mesh.tetrahedra.size(),
+                             {}});
     phase_start = now;
   };
   report(progress, "thickness", 0.0);
@@ -243,8 +247,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     for (std::size_t id = 1; id < plan.thickness.size(); ++id) {
       const StratumThickness& t = plan.thickness[id];
       const Subdomain* s = complex.find_subdomain(static_cast<int>(id));
-      note("stratum " + std::to_string(id) + (s && !s->name.empty() ? " '" + s->name + "'" : "") +
-           ": thickness " + format_fixed(t.thickness, 4) + " (min " + format_fixed(t.minimum, 4) + ", median " +
+      note("stratum " + std::to_string(id) + (s && !s->name.empty() ? " '" + s->name + "'" : "") + ": thickness " +
+           format_fixed(t.thickness, 4) + " (min " + format_fixed(t.minimum, 4) + ", median " +
            format_fixed(t.median, 4) + ", " + std::to_string(t.samples) + " samples), cell size " +
            format_fixed(plan.cell_size[id], 4));
     }
@@ -265,7 +269,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (i < kHardPlacesListed ? static_cast<bool>(warn) : static_cast<bool>(note))
       (i < kHardPlacesListed ? warn : note)(thin[i]);
   if (thin.size() > kHardPlacesListed && warn)
-    warn(std::to_string(thin.size() - kHardPlacesListed) + " more pieces of strata are thinner than the facet distance "
+    warn(std::to_string(thin.size() - kHardPlacesListed) +
+         " more pieces of strata are thinner than the facet distance "
          "there (-v lists them)");
 
   const std::vector<PatchSource> patches = patch_sources(complex);
@@ -278,8 +283,16 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // vertex limit the budget's.
   const auto mesh_and_improve = [&](MeshOptions run_options) {
     run_options.max_vertices = limit;
-    const detail::CgalRun run{complex, patches, plan, run_options, index, stop,
-                              [&watchdog] { return watchdog.remaining(); }, tracked, static_cast<bool>(progress), note,
+    const detail::CgalRun run{complex,
+                              patches,
+                              plan,
+                              run_options,
+                              index,
+                              stop,
+                              [&watchdog] { return watchdog.remaining(); },
+                              tracked,
+                              static_cast<bool>(progress),
+                              note,
                               &background};
     try {
       const auto cgal_start = std::chrono::steady_clock::now();
@@ -289,15 +302,19 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       for (const MeshPhase& p : result.phases)
         if (p.name != "thickness" && p.name != "hard places") in_phases += p.seconds;
       result.phases.push_back(
-          {"output", std::chrono::duration<double>(std::chrono::steady_clock::now() - cgal_start).count() - in_phases,
-           result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}});
+          {"output",
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - cgal_start).count() - in_phases,
+           result.mesh.vertices.size(),
+           result.mesh.tetrahedra.size(),
+           {}});
     } catch (const detail::MeshStopped& stopped) {
       throw RejectedError("", "meshing stopped during " + stopped.phase + ": " +
                                   stop_explanation(stopped, watchdog, options, plan, places) + "; nothing was written");
     }
     if (result.mesh.tetrahedra.empty())
-      throw RejectedError("", "CGAL produced no tetrahedra; check that the strata are closed (geo-validate) and the "
-                              "pairs are right (geo-label)");
+      throw RejectedError("",
+                          "CGAL produced no tetrahedra; check that the strata are closed (geo-validate) and the "
+                          "pairs are right (geo-label)");
 
     if (options.improve) {
       const auto start = std::chrono::steady_clock::now();
@@ -307,29 +324,34 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       LiveCounts live;
       improvement.live = &live;
       try {
-        const detail::PhaseTicker ticker(static_cast<bool>(progress), tracked, "improve", live, 0, watchdog.phase_limit("improve"));
+        const detail::PhaseTicker ticker(static_cast<bool>(progress), tracked, "improve", live, 0,
+                                         watchdog.phase_limit("improve"));
         result.improvement = improve_mesh(result.mesh, &index, improvement);
       } catch (const ImproveStopped&) {
-        throw RejectedError("", "meshing stopped during improve: " +
-                                    stop_explanation(detail::MeshStopped{"improve", false}, watchdog, options, plan,
-                                                     places) +
-                                    "; nothing was written");
+        throw RejectedError(
+            "", "meshing stopped during improve: " +
+                    stop_explanation(detail::MeshStopped{"improve", false}, watchdog, options, plan, places) +
+                    "; nothing was written");
       }
       const ImproveReport& r = result.improvement;
-      MeshPhase phase{"improve", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                      result.mesh.vertices.size(), result.mesh.tetrahedra.size(), {}};
+      MeshPhase phase{"improve",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                      result.mesh.vertices.size(),
+                      result.mesh.tetrahedra.size(),
+                      {}};
       const std::string flats =
-          r.flat_on_surfaces > 0 ? std::to_string(r.flat_on_surfaces) + " of them under flat tetrahedra on a surface, " : "";
+          r.flat_on_surfaces > 0 ? std::to_string(r.flat_on_surfaces) + " of them under flat tetrahedra on a surface, "
+                                 : "";
       const double target = options.improvement.target_angle;
-      phase.outcome = std::to_string(r.slivers_before) + " -> " + std::to_string(r.slivers_after) + " below " +
-                      format_fixed(target, 1) + " or above " + format_fixed(options.improvement.max_angle, 1) + " deg, min " +
-                      format_fixed(r.min_dihedral_before, 2) + " -> " + format_fixed(r.min_dihedral_after, 2) + ", max " +
-                      format_fixed(r.max_dihedral_before, 2) + " -> " + format_fixed(r.max_dihedral_after, 2) + " deg (" + std::to_string(r.edge_removals) +
-                      " edge removals, " + flats + std::to_string(r.face_flips) + " face flips, " +
-                      std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) +
-                      " contractions, " + std::to_string(r.edge_splits) + " splits, " + std::to_string(r.passes) +
-                      " passes; bulk: " + std::to_string(r.bulk_moves) + " moves in " + std::to_string(r.bulk_sweeps) +
-                      " sweeps)";
+      phase.outcome =
+          std::to_string(r.slivers_before) + " -> " + std::to_string(r.slivers_after) + " below " +
+          format_fixed(target, 1) + " or above " + format_fixed(options.improvement.max_angle, 1) + " deg, min " +
+          format_fixed(r.min_dihedral_before, 2) + " -> " + format_fixed(r.min_dihedral_after, 2) + ", max " +
+          format_fixed(r.max_dihedral_before, 2) + " -> " + format_fixed(r.max_dihedral_after, 2) + " deg (" +
+          std::to_string(r.edge_removals) + " edge removals, " + flats + std::to_string(r.face_flips) +
+          " face flips, " + std::to_string(r.vertex_moves) + " moves, " + std::to_string(r.edge_contractions) +
+          " contractions, " + std::to_string(r.edge_splits) + " splits, " + std::to_string(r.passes) +
+          " passes; bulk: " + std::to_string(r.bulk_moves) + " moves in " + std::to_string(r.bulk_sweeps) + " sweeps)";
       report(progress, "improve", 1.0, phase.outcome);
       if (note) note("improve: " + phase.outcome);
       result.phases.push_back(std::move(phase));
@@ -354,7 +376,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (flat > 0) {
       if (warn)
         warn("CGAL's parallel mesher left " + std::to_string(flat) + " flat tetrahedra (a dihedral angle under " +
-             format_fixed(kFlatDegrees, 0) + " degree) that the sliver removal cannot remove, away from any hard place; "
+             format_fixed(kFlatDegrees, 0) +
+             " degree) that the sliver removal cannot remove, away from any hard place; "
              "meshing again with one thread");
       MeshOptions sequential = options;
       sequential.threads = 1;
@@ -372,21 +395,23 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (v.relative_error <= 0.01 || v.model_volume <= 0) continue;
     if (warn)
       warn("stratum " + std::to_string(v.id) + (v.name.empty() ? "" : " '" + v.name + "'") + ": mesh volume " +
-           format_fixed(v.mesh_volume, 6) + " differs from the volume its surfaces enclose, " + format_fixed(v.model_volume, 6) +
-           ", by " + format_fixed(100 * v.relative_error, 2) + " percent; try a smaller --facet-distance on its surfaces");
+           format_fixed(v.mesh_volume, 6) + " differs from the volume its surfaces enclose, " +
+           format_fixed(v.model_volume, 6) + ", by " + format_fixed(100 * v.relative_error, 2) +
+           " percent; try a smaller --facet-distance on its surfaces");
   }
   result.min_dihedral = 180;
   const auto& v = result.mesh.vertices;
   const auto& tets = result.mesh.tetrahedra;
   // The dihedral angles in parallel, each tetrahedron's into its own slot.
   std::vector<std::array<double, 2>> angles(tets.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const Tetrahedron& t = tets[i];
-      const TetQuality q = tet_quality(v[t[0]], v[t[1]], v[t[2]], v[t[3]]);
-      angles[i] = {q[Metric::min_dihedral], q[Metric::max_dihedral]};
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets.size(), 4096),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const Tetrahedron& t = tets[i];
+                        const TetQuality q = tet_quality(v[t[0]], v[t[1]], v[t[2]], v[t[3]]);
+                        angles[i] = {q[Metric::min_dihedral], q[Metric::max_dihedral]};
+                      }
+                    });
   for (std::size_t i = 0; i < tets.size(); ++i) {
     const Tetrahedron& t = tets[i];
     const auto [lowest, highest] = angles[i];

@@ -87,8 +87,8 @@ SizeField::SizeField(const std::vector<Seed>& seeds, const Point& lo, const Poin
       if (ii < 0 || jj < 0 || kk < 0 || ii >= static_cast<long>(n_[0]) || jj >= static_cast<long>(n_[1]) ||
           kk >= static_cast<long>(n_[2]))
         continue;
-      const float w = value_[index(static_cast<std::size_t>(ii), static_cast<std::size_t>(jj),
-                                   static_cast<std::size_t>(kk))];
+      const float w =
+          value_[index(static_cast<std::size_t>(ii), static_cast<std::size_t>(jj), static_cast<std::size_t>(kk))];
       if (w != kNone) v = std::min(v, w + step[q]);
     }
   };
@@ -115,7 +115,8 @@ double SizeField::at(const Point& p) const {
     const std::size_t i = std::min(base[0] + (c & 1), n_[0] - 1);
     const std::size_t j = std::min(base[1] + ((c >> 1) & 1), n_[1] - 1);
     const std::size_t k = std::min(base[2] + ((c >> 2) & 1), n_[2] - 1);
-    const double w = ((c & 1) ? f[0] : 1 - f[0]) * (((c >> 1) & 1) ? f[1] : 1 - f[1]) * (((c >> 2) & 1) ? f[2] : 1 - f[2]);
+    const double w =
+        ((c & 1) ? f[0] : 1 - f[0]) * (((c >> 1) & 1) ? f[1] : 1 - f[1]) * (((c >> 2) & 1) ? f[2] : 1 - f[2]);
     sum += w * value_[index(i, j, k)];
   }
   return sum;

@@ -82,8 +82,8 @@ void check_scale(const std::string& what, double v, double diagonal, double box_
   const double cubes = box_volume / (v * v * v);
   if (box_volume > 0 && !(cubes <= kCubesPerVertexAllowed * limit))
     throw Error(what, format_number(v) + " would make some " + format_number(cubes) +
-                          " cells in the model's box, far past --max-vertices " + format_number(limit) +
-                          model + ": ask for a larger size");
+                          " cells in the model's box, far past --max-vertices " + format_number(limit) + model +
+                          ": ask for a larger size");
 }
 
 // Stratum id for a key that is a subdomain name or id.
@@ -130,17 +130,17 @@ void check_meshable(const SurfaceComplex& complex) {
       any_inside = any_inside || !part.triangles.empty();
       for (std::size_t t = 0; t < part.triangles.size(); ++t) {
         const Triangle& tri = part.triangles[t];
-        const std::string line =
-            t < part.source_lines.size() && part.source_lines[t] ? " (" + s.source + ":" +
-                                                                       std::to_string(part.source_lines[t]) + ")"
-                                                                 : "";
+        const std::string line = t < part.source_lines.size() && part.source_lines[t]
+                                     ? " (" + s.source + ":" + std::to_string(part.source_lines[t]) + ")"
+                                     : "";
         for (std::uint32_t v : tri)
           if (v >= complex.vertices.size())
             throw RejectedError(where, "triangle " + std::to_string(t + 1) + " refers to a missing vertex" + line);
         const Point n = area_normal(complex.vertices[tri[0]], complex.vertices[tri[1]], complex.vertices[tri[2]]);
         if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] || dot(n, n) == 0)
           throw RejectedError(where, "triangle " + std::to_string(t + 1) + " of part " + std::to_string(p + 1) +
-                                         " is degenerate" + line + "; repair the model (geo-validate shows such "
+                                         " is degenerate" + line +
+                                         "; repair the model (geo-validate shows such "
                                          "triangles)");
       }
     }
@@ -229,7 +229,7 @@ std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, c
 }
 
 std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex,
-                                               const std::vector<ThicknessSample>& all) {
+                                                const std::vector<ThicknessSample>& all) {
   const int n = max_subdomain_id(complex);
   struct Sample {
     double distance, weight;
@@ -261,7 +261,8 @@ std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex,
   return result;
 }
 
-SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options, std::vector<StratumThickness> thickness) {
+SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
+                      std::vector<StratumThickness> thickness) {
   SizingPlan plan;
   Point lo = complex.vertices.empty() ? Point{0, 0, 0} : complex.vertices.front(), hi = lo;
   for (const Point& p : complex.vertices)
@@ -364,12 +365,12 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
     std::string names;
     for (const std::string& name : r.surfaces) names += (names.empty() ? "'" : ", '") + name + "'";
     const char* quantity = what == 0 ? "facet size" : "facet distance";
-    const std::string message =
-        stratum_label(complex, id) + " is " + format_number(plan.thickness[id].thickness) + " thick (" +
-        std::to_string(static_cast<int>(kThicknessPercentile * 100)) + "th percentile; thinnest " +
-        format_number(std::max(0.0, plan.thickness[id].minimum)) + "): " + (user ? "the requested " : "the default ") +
-        quantity + " " + format_number(r.requested) + " cannot resolve it; using " + format_number(r.used) + " (" +
-        (what == 0 ? "four times" : "a fifth of") + " its thickness) on " + names;
+    const std::string message = stratum_label(complex, id) + " is " + format_number(plan.thickness[id].thickness) +
+                                " thick (" + std::to_string(static_cast<int>(kThicknessPercentile * 100)) +
+                                "th percentile; thinnest " + format_number(std::max(0.0, plan.thickness[id].minimum)) +
+                                "): " + (user ? "the requested " : "the default ") + quantity + " " +
+                                format_number(r.requested) + " cannot resolve it; using " + format_number(r.used) +
+                                " (" + (what == 0 ? "four times" : "a fifth of") + " its thickness) on " + names;
     if (user && options.strict_sizes)
       throw RejectedError(stratum_label(complex, id), message + " (refused: --strict-sizes; ask for --" +
                                                           (what == 0 ? "facet-size " : "facet-distance ") +
@@ -452,9 +453,8 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
   for (auto& [key, g] : groups) {
     const auto& [id, a, b] = key;
     if (g.thin_area < kThinPieceShare * stratum_area[id]) continue;
-    std::sort(g.thin.begin(), g.thin.end(), [](const Thin& x, const Thin& y) {
-      return std::tie(x.distance, x.from) < std::tie(y.distance, y.from);
-    });
+    std::sort(g.thin.begin(), g.thin.end(),
+              [](const Thin& x, const Thin& y) { return std::tie(x.distance, x.from) < std::tie(y.distance, y.from); });
     double sum = 0;
     const Thin* median = &g.thin.front();
     for (const Thin& t : g.thin)
@@ -462,17 +462,18 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
         median = &t;
         break;
       }
-    const std::string between = a == b ? "between two sheets of '" + complex.surfaces[a].name + "'"
-                                       : "between '" + complex.surfaces[a].name + "' and '" +
-                                             complex.surfaces[b].name + "'";
+    const std::string between =
+        a == b ? "between two sheets of '" + complex.surfaces[a].name + "'"
+               : "between '" + complex.surfaces[a].name + "' and '" + complex.surfaces[b].name + "'";
     found.emplace_back(
         median->distance / median->facet_distance,
         stratum_label(complex, id) + " is only about " + format_number(median->distance) + " thick " + between +
-        " over " + format_number(100 * g.thin_area / stratum_area[id]) + " percent of its boundary, near " +
-        format_point(median->from) + ": the facet distance " + format_number(median->facet_distance) +
-        " there is larger (the whole stratum is thicker, so the thin-layer rule does not apply): the mesh "
-        "cannot separate the two surfaces there; --facet-distance " + complex.surfaces[b].name + "=" +
-        format_number(median->distance * kDistancePerThickness) + " resolves it, at the cost of many more tetrahedra");
+            " over " + format_number(100 * g.thin_area / stratum_area[id]) + " percent of its boundary, near " +
+            format_point(median->from) + ": the facet distance " + format_number(median->facet_distance) +
+            " there is larger (the whole stratum is thicker, so the thin-layer rule does not apply): the mesh "
+            "cannot separate the two surfaces there; --facet-distance " +
+            complex.surfaces[b].name + "=" + format_number(median->distance * kDistancePerThickness) +
+            " resolves it, at the cost of many more tetrahedra");
   }
   // The thinnest for its facet distance first.
   std::stable_sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return x.first < y.first; });

@@ -22,14 +22,14 @@ struct ThicknessSample {
   int stratum;
   std::uint32_t surface, part;  // where the ray starts
   Point from;
-  double distance, weight;      // weight: the area the sample stands for
-  std::size_t hit;              // the triangle it ends on (SurfaceIndex order)
+  double distance, weight;  // weight: the area the sample stands for
+  std::size_t hit;          // the triangle it ends on (SurfaceIndex order)
 };
 // The samples of every part's sides (the rays that hit a surface).
 std::vector<ThicknessSample> thickness_samples(const SurfaceComplex& complex, const SurfaceIndex& index);
 // Per subdomain id 1..max (index 0 unused).
 std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex,
-                                               const std::vector<ThicknessSample>& samples);
+                                                const std::vector<ThicknessSample>& samples);
 std::vector<StratumThickness> measure_thickness(const SurfaceComplex& complex, const SurfaceIndex& index);
 
 // Where each CGAL patch comes from: one patch per part of the complex.

@@ -58,7 +58,7 @@ std::array<Point, 3> SurfaceIndex::corners(std::size_t i) const {
 int SurfaceIndex::locate(const Point& p) const {
   // Directions away from the axes and from each other, so that rays rarely
   // run along an edge or in a plane of an axis-aligned model.
-  static const Point kDirections[] = {{0.5377, 0.8322, 0.1351},  {-0.2946, 0.3319, 0.8961},
+  static const Point kDirections[] = {{0.5377, 0.8322, 0.1351},   {-0.2946, 0.3319, 0.8961},
                                       {0.7071, -0.4987, -0.5012}, {-0.6145, -0.7093, 0.3453},
                                       {0.1129, -0.2567, -0.9598}, {-0.9123, 0.1717, -0.3717}};
   if (impl_->search.empty()) return 0;

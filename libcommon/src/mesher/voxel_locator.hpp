@@ -49,15 +49,13 @@ class VoxelLocator {
   std::size_t pieces() const { return pieces_; }       // connected pieces of them (rays shot)
 
  private:
-  std::size_t index(int i, int j, int k) const {
-    return (static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i;
-  }
+  std::size_t index(int i, int j, int k) const { return (static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i; }
 
   Point lo_{0, 0, 0};
   double step_ = 1, inverse_step_ = 1;
   std::array<int, 3> n_{0, 0, 0};
   static constexpr std::int16_t kNear = INT16_MIN;  // a voxel that meets a triangle
-  std::vector<std::int16_t> labels_;               // subdomain, or kNear
+  std::vector<std::int16_t> labels_;                // subdomain, or kNear
   std::size_t clear_ = 0, pieces_ = 0;
 };
 
