@@ -28,6 +28,7 @@
 #include "geotet/model_io.hpp"
 #include "reader_support.hpp"
 #include "vtk_size_checks.hpp"
+#include "vtk_types.hpp"
 
 namespace geotet {
 
@@ -157,24 +158,6 @@ vtkSmartPointer<vtkPolyData> read_with_vtk(const std::string& content, bool xml,
   }
 }
 
-bool is_integer_type(int vtk_type) {
-  switch (vtk_type) {
-    case VTK_CHAR:
-    case VTK_SIGNED_CHAR:
-    case VTK_UNSIGNED_CHAR:
-    case VTK_SHORT:
-    case VTK_UNSIGNED_SHORT:
-    case VTK_INT:
-    case VTK_UNSIGNED_INT:
-    case VTK_LONG:
-    case VTK_UNSIGNED_LONG:
-    case VTK_LONG_LONG:
-    case VTK_UNSIGNED_LONG_LONG:
-    case VTK_ID_TYPE: return true;
-    default: return false;
-  }
-}
-
 // "SurfaceIDs", "surface_id", "RegionId", ...: compared without case and underscores.
 bool names_surfaces(const char* array_name) {
   if (!array_name) return false;
@@ -190,7 +173,7 @@ vtkDataArray* surface_id_array(vtkPolyData& polydata, const std::string& label) 
   vtkCellData* cell_data = polydata.GetCellData();
   for (int i = 0; cell_data && i < cell_data->GetNumberOfArrays(); ++i) {
     vtkDataArray* array = cell_data->GetArray(i);
-    if (!array || !names_surfaces(array->GetName()) || !is_integer_type(array->GetDataType()) ||
+    if (!array || !names_surfaces(array->GetName()) || !is_integer_vtk_type(array->GetDataType()) ||
         array->GetNumberOfComponents() != 1)
       continue;
     if (array->GetNumberOfTuples() != polydata.GetNumberOfCells())

@@ -32,6 +32,7 @@
 #include <sstream>
 
 #include "../formats/vtk_size_checks.hpp"
+#include "../formats/vtk_types.hpp"
 #include "geotet/error.hpp"
 #include "geotet/mesh_topology.hpp"
 #include "geotet/text_reader.hpp"
@@ -215,24 +216,6 @@ std::vector<std::uint32_t> compact(const std::vector<std::array<std::uint32_t, N
   return used;
 }
 
-bool is_integer_type(int type) {
-  switch (type) {
-    case VTK_CHAR:
-    case VTK_SIGNED_CHAR:
-    case VTK_UNSIGNED_CHAR:
-    case VTK_SHORT:
-    case VTK_UNSIGNED_SHORT:
-    case VTK_INT:
-    case VTK_UNSIGNED_INT:
-    case VTK_LONG:
-    case VTK_UNSIGNED_LONG:
-    case VTK_LONG_LONG:
-    case VTK_UNSIGNED_LONG_LONG:
-    case VTK_ID_TYPE: return true;
-    default: return false;
-  }
-}
-
 // Compared without case, '_', ':' and blanks: "MaterialIDs", "medit:ref", "gmsh:physical", ...
 std::string array_key(const char* name) {
   std::string key;
@@ -246,7 +229,7 @@ vtkDataArray* find_cell_array(vtkUnstructuredGrid& grid, std::initializer_list<c
   for (const char* wanted : keys)
     for (int i = 0; cell_data && i < cell_data->GetNumberOfArrays(); ++i) {
       vtkDataArray* a = cell_data->GetArray(i);
-      if (a && a->GetNumberOfComponents() == 1 && is_integer_type(a->GetDataType()) &&
+      if (a && a->GetNumberOfComponents() == 1 && is_integer_vtk_type(a->GetDataType()) &&
           array_key(a->GetName()) == wanted)
         return a;
     }
