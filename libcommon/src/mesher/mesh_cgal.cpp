@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <future>
 #include <iterator>
@@ -305,7 +306,10 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   grading.rate = run.options.grade;
 
 #ifdef CGAL_LINKED_WITH_TBB
-  if (threads > 1) {
+  // GEOTET_CGAL_TAG=parallel runs CGAL's parallel refinement on one thread
+  // too, for benchmarks (bench/bench_one_thread.sh).
+  const char* tag = std::getenv("GEOTET_CGAL_TAG");
+  if (threads > 1 || (tag && std::string(tag) == "parallel")) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     mesh_with<CGAL::Parallel_tag>(run, domain, sizes, grading, patch_of_cgal, offset, install_locator, result);
     return;
