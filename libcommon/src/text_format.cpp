@@ -18,6 +18,15 @@ std::string format_number(double v, int digits, NonFinite spelling) {
   return buffer;
 }
 
+std::string format_fixed(double v, int decimals, NonFinite spelling) {
+  if (!std::isfinite(v) && spelling != NonFinite::c_style) return format_number(v, 1, spelling);
+  const int length = std::snprintf(nullptr, 0, "%.*f", decimals, v);  // 1e300 has 301 digits
+  std::string text(static_cast<std::size_t>(length) + 1, '\0');
+  std::snprintf(text.data(), text.size(), "%.*f", decimals, v);
+  text.pop_back();
+  return text;
+}
+
 std::string format_coordinates(const Point& p, int digits, NonFinite spelling, const char* separator) {
   return format_number(p[0], digits, spelling) + separator + format_number(p[1], digits, spelling) + separator +
          format_number(p[2], digits, spelling);

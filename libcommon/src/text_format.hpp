@@ -22,6 +22,8 @@ constexpr int kShortest = 0;
 
 // "%.*g" with `digits` significant digits, or the shortest exact text.
 std::string format_number(double v, int digits, NonFinite spelling);
+// "%.*f": `decimals` digits after the point (angles, seconds, gigabytes in messages).
+std::string format_fixed(double v, int decimals, NonFinite spelling);
 // The three coordinates, `separator` between them.
 std::string format_coordinates(const Point& p, int digits, NonFinite spelling, const char* separator);
 

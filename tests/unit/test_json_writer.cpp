@@ -13,6 +13,7 @@ namespace {
 
 using geotet::JsonWriter;
 using geotet::text_format::format_coordinates;
+using geotet::text_format::format_fixed;
 using geotet::text_format::format_number;
 using geotet::text_format::kShortest;
 using geotet::text_format::NonFinite;
@@ -28,6 +29,16 @@ TEST(TextFormat, DigitsAndShortest) {
   EXPECT_EQ(format_number(1e300 * 10, kShortest, NonFinite::json_null), "1e+301");
   EXPECT_EQ(format_number(-0.0, 10, NonFinite::json_null), "-0");
   EXPECT_EQ(format_coordinates({1, 2.5, -3}, 10, NonFinite::c_style, ", "), "1, 2.5, -3");
+}
+
+// The mesher's messages: digits after the point, at any magnitude.
+TEST(TextFormat, Fixed) {
+  EXPECT_EQ(format_fixed(12.3456, 2, NonFinite::c_style), "12.35");
+  EXPECT_EQ(format_fixed(0.5, 0, NonFinite::c_style), "0");  // round half to even, as printf
+  EXPECT_EQ(format_fixed(-1.25, 4, NonFinite::c_style), "-1.2500");
+  EXPECT_EQ(format_fixed(1e300, 1, NonFinite::c_style).size(), 303u);  // 301 digits, the point, one decimal
+  EXPECT_EQ(format_fixed(kInf, 2, NonFinite::c_style), "inf");
+  EXPECT_EQ(format_fixed(kNaN, 2, NonFinite::dash), "-");
 }
 
 TEST(TextFormat, NonFiniteSpelledPerTarget) {

@@ -1,27 +1,19 @@
-// Numbers as the mesher's messages write them. Private to the mesher.
+// Numbers as the mesher's messages write them, through the library's one
+// formatter (text_format.hpp). Private to the mesher.
 #pragma once
 
-#include <ios>
-#include <sstream>
 #include <string>
+
+#include "../text_format.hpp"
 
 namespace geotet::detail {
 
 // Four significant digits: sizes and thicknesses in messages.
-inline std::string format_number(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
-}
+inline std::string format_number(double v) { return text_format::format_number(v, 4, text_format::NonFinite::c_style); }
 
 // `digits` after the point: angles, seconds, gigabytes.
 inline std::string format_fixed(double v, int digits) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << v;
-  return out.str();
+  return text_format::format_fixed(v, digits, text_format::NonFinite::c_style);
 }
 
 }  // namespace geotet::detail
