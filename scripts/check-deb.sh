@@ -11,12 +11,16 @@ bash "$root/scripts/build.sh"
 (cd "$root/build" && cpack -G DEB)
 deb=$(ls "$root"/build/geotet_*_*.deb)
 export DEBIAN_FRONTEND=noninteractive
-# Everything install-deps.sh installed goes, with what it pulled in; make and
-# python3 stay for the example (the package recommends them).
-apt-get purge -y -q $(dpkg-query -W -f='${Package}\n' | grep -E -- '-dev$|^gmsh$|^googletest$|^clang' ) >/dev/null
+# Everything install-deps.sh installed goes, with what it pulled in (the test
+# suite's python3-vtk9 would keep libvtk9.1); make and python3 stay for the
+# example (the package recommends them).
+apt-get purge -y -q $(dpkg-query -W -f='${Package}\n' |
+  grep -E -- '-dev$|^gmsh$|^googletest$|^clang|^python3-(vtk9|meshio|numpy)$|^snakemake$') >/dev/null
 apt-get autoremove -y -q >/dev/null
-if dpkg -s libvtk9.1 >/dev/null 2>&1; then
-  echo "check-deb: note: libvtk9.1 is still installed (kept by another package), so apt cannot show it brings it"
+if dpkg-query -W -f='${Status}' libvtk9.1 2>/dev/null | grep -q 'install ok installed'; then
+  echo "check-deb: error: libvtk9.1 is still installed after the purge, so apt cannot show it brings it;" \
+    "kept by: $(apt-cache rdepends --installed libvtk9.1 | tail -n +3 | tr -d ' ' | tr '\n' ' ')" >&2
+  exit 1
 fi
 apt-get install -y -q "$deb" make python3 >/dev/null
 for tool in /usr/bin/geo-* /usr/bin/mesh2*; do
