@@ -31,12 +31,8 @@ target_compile_definitions(geotet_unit_tests PRIVATE GEOTET_MAKE_TESTDATA="$<TAR
 add_dependencies(geotet_unit_tests geotet-make-testdata)
 target_link_libraries(geotet_unit_tests PRIVATE geotet_mesher)
 # test_ball_placement_cgal.cpp builds CGAL's complex as mesh_cgal.cpp does:
-# the same TBB support and container settings (one definition of each class).
-if(NOT TARGET CGAL::TBB_support)
-  include(CGAL_TBB_support)
-endif()
-target_link_libraries(geotet_unit_tests PRIVATE CGAL::TBB_support)
-target_compile_definitions(geotet_unit_tests PRIVATE CGAL_CONCURRENT_COMPACT_CONTAINER_APPROXIMATE_SIZE=1)
+# the same TBB support and settings (one definition of each class).
+target_link_libraries(geotet_unit_tests PRIVATE geotet_cgal_mesh_3)
 # The mesher's internal pieces that have unit tests of their own (mesher/voxel_locator.hpp).
 target_include_directories(geotet_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/libcommon/src)
 find_package(VTK COMPONENTS FiltersVerdict)

@@ -4,6 +4,8 @@
 // private member (cgal_adapter.hpp, item 8); geo-mesh never does. Also pins
 // the constants ball_placement.hpp copies from CGAL 5.5.
 #define GEOTET_CGAL_PRIVATE_ACCESS 1
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/refine_mesh_3.h>
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
@@ -12,6 +14,7 @@
 #include <iostream>
 #include <iterator>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -101,6 +104,36 @@ void expect_cgal_changes_nothing(const std::string& path, const MeshOptions& opt
 }
 
 }  // namespace
+
+template <class T, class = void>
+struct HasEraseCounter : std::false_type {};
+template <class T>
+struct HasEraseCounter<T, std::void_t<decltype(std::declval<const T&>().erase_counter())>> : std::true_type {};
+
+// cgal_adapter.hpp, entry 9: the sequential refinement with the parallel
+// one's lazy queues (whose cells carry an erase counter) and its far sphere
+// (24 points, which refine_mesh_3 adds to the first refinement).
+TEST(CgalAdapter, SequentialRefinementAsConfigured) {
+  static_assert(HasEraseCounter<C3t3::Triangulation::Cell>::value,
+                "the sequential cells have no erase counter: the lazy refinement queue is not configured");
+  static_assert(HasEraseCounter<C3t3::Triangulation::Vertex>::value,
+                "the sequential vertices have no erase counter: the lazy refinement queue is not configured");
+  const SurfaceComplex complex = read_models({std::string(GEOTET_SOURCE_DIR) + "/testdata/layercake.gtc"});
+  CGAL::get_default_random() = CGAL::Random(0);
+  CGAL::Random random(0);
+  BuiltDomain built =
+      build_domain(complex, patch_sources(complex), round_offset(complex), MeshOptions{}.feature_angle, &random);
+  C3t3 c3t3;
+  using Criteria = CGAL::Mesh_criteria_3<C3t3::Triangulation>;
+  namespace P = CGAL::parameters;
+  const Criteria criteria(P::facet_angle = 25, P::facet_size = 20, P::facet_distance = 2, P::cell_radius_edge_ratio = 3,
+                          P::cell_size = 20);
+  cgal_adapter::add_initial_points_if_needed(c3t3, *built.domain, criteria);
+  ASSERT_EQ(c3t3.number_of_far_points(), 0u);
+  CGAL::refine_mesh_3(c3t3, *built.domain, criteria, P::no_exude(), P::no_perturb(), P::no_reset_c3t3());
+  EXPECT_GT(c3t3.number_of_cells_in_complex(), 100u);
+  EXPECT_EQ(c3t3.number_of_far_points(), 24u) << "the sequential refinement added no far sphere";
+}
 
 TEST(CgalAdapter, BallRulesAreCgals) {
   EXPECT_EQ(cgal_ball_rules::kWeightModifier, cgal_adapter::cgal_constants::weight_modifier);

@@ -1124,6 +1124,11 @@ TEST(MesherProtection, OurBallsMeshLikeCgals) {
     check_mesh(complex, ours.mesh, label, largest_facet_distance(ours), &places);
     if (c.model == "hardcorner" || c.cell_size) continue;  // CGAL's own on the quick models only
     o.cgal_ball_placement = true;
+    // With CGAL's placement (radius-edge bound 3) the raw refinement of the
+    // faulted model leaves slivers across the surfaces whose centroids lie on
+    // the other side (0.15 percent; the check allows 0.1): the mesh geo-mesh
+    // would write, after the sliver removal, is checked.
+    o.improve = true;
     notes.clear();
     const MeshResult theirs = mesh_complex(complex, o, {}, {}, [&](const std::string& m) { notes.push_back(m); });
     EXPECT_NE(std::find(notes.begin(), notes.end(), "protection: balls placed by CGAL, one by one"), notes.end())

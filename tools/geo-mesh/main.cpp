@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
   app.add_flag("--perturb,!--no-perturb", o.perturb.enabled,
                "Run (or not) CGAL's sliver perturber (default off: slow, and our sliver removal does better)");
   app.add_flag("--exude,!--no-exude", o.exude.enabled,
-               "Run (or not) the sliver exuder (default on; with several threads only when --exude-time is given)");
+               "Run (or not) CGAL's sliver exuder (default off: our sliver removal does its work; with several threads "
+               "only when --exude-time is given)");
   app.add_flag("--improve,!--no-improve", o.improve,
                "Run (or not) our mesh improvement after CGAL's optimisers: the bulk's flips and smoothing, then the "
                "sliver removal (default on)");

@@ -15,10 +15,18 @@ add_library(geotet_mesher STATIC
 if(NOT TARGET CGAL::TBB_support)
   include(CGAL_TBB_support)
 endif()
+# CGAL's Mesh_3 as every translation unit that builds its complex must see it
+# (one definition of each class): mesh_cgal.cpp and one unit test.
+add_library(geotet_cgal_mesh_3 INTERFACE)
+target_link_libraries(geotet_cgal_mesh_3 INTERFACE CGAL::CGAL CGAL::TBB_support)
+target_compile_definitions(geotet_cgal_mesh_3 INTERFACE
+  # The vertex cap (--max-vertices) with CGAL::Parallel_tag needs an exact size
+  # of the concurrent containers (CGAL's assertion says so; about 3 percent slower).
+  CGAL_CONCURRENT_COMPACT_CONTAINER_APPROXIMATE_SIZE=1
+  # The sequential refinement's queues as the parallel one's: lazy, sorted
+  # (cgal_adapter.hpp, entry 9).
+  CGAL_MESH_3_USE_LAZY_SORTED_REFINEMENT_QUEUE=1
+  CGAL_SEQUENTIAL_MESH_3_ADD_OUTSIDE_POINTS_ON_A_FAR_SPHERE=1)
 target_link_libraries(geotet_mesher
   PUBLIC geotet_common
-  PRIVATE CGAL::CGAL CGAL::TBB_support)
-# The vertex cap (--max-vertices) with CGAL::Parallel_tag needs an exact size of
-# the concurrent containers (CGAL's assertion says so; about 3 percent slower).
-# tests/CMakeLists.txt sets it too, for the test that builds CGAL's complex.
-target_compile_definitions(geotet_mesher PRIVATE CGAL_CONCURRENT_COMPACT_CONTAINER_APPROXIMATE_SIZE=1)
+  PRIVATE geotet_cgal_mesh_3)
