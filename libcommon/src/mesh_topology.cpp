@@ -45,17 +45,34 @@ const char* direction_name(const Point& n) {
 }  // namespace
 
 FaceTable::FaceTable(const TetMesh& mesh, const std::string& source) {
-  entries_.reserve(mesh.tetrahedra.size() * 4);
-  for (std::size_t i = 0; i < mesh.tetrahedra.size(); ++i) {
-    const Tetrahedron& t = mesh.tetrahedra[i];
+  // A counting sort on the smallest vertex, then a sort of each bucket (a few
+  // dozen faces): the order of one std::sort of all the entries, which took a
+  // third of mesh2flac3d's time (1.0 s for the 11M entries of a 2.7M-tetrahedron
+  // mesh against 0.2 s).
+  auto key_of = [&](std::size_t i, int f) {
+    const Triangle tri = outward_face(mesh.tetrahedra[i], f, TetSign::positive);
+    return sorted_key(tri[0], tri[1], tri[2]);
+  };
+  std::uint32_t top = 0;
+  for (const Tetrahedron& t : mesh.tetrahedra)
+    for (std::uint32_t v : t) top = std::max(top, v);
+  // end[k]: first the count of bucket k - 1, then where bucket k starts, and
+  // after the scatter where it ends.
+  std::vector<std::size_t> end(mesh.tetrahedra.empty() ? 1 : std::size_t{top} + 2, 0);
+  for (std::size_t i = 0; i < mesh.tetrahedra.size(); ++i)
+    for (int f = 0; f < 4; ++f) ++end[key_of(i, f)[0] + 1];
+  for (std::size_t k = 1; k < end.size(); ++k) end[k] += end[k - 1];
+  entries_.resize(mesh.tetrahedra.size() * 4);
+  for (std::size_t i = 0; i < mesh.tetrahedra.size(); ++i)
     for (int f = 0; f < 4; ++f) {
-      const Triangle tri = outward_face(t, f, TetSign::positive);
-      entries_.push_back({sorted_key(tri[0], tri[1], tri[2]), static_cast<std::uint32_t>(i * 4 + f)});
+      const FaceKey key = key_of(i, f);
+      entries_[end[key[0]]++] = {key, static_cast<std::uint32_t>(i * 4 + f)};
     }
-  }
-  std::sort(entries_.begin(), entries_.end(), [](const Entry& x, const Entry& y) {
-    return !same_key(x.key, y.key) ? key_less(x.key, y.key) : x.code < y.code;
-  });
+  for (std::size_t k = 0, first = 0; k + 1 < end.size(); first = end[k++])
+    std::sort(entries_.begin() + static_cast<std::ptrdiff_t>(first),
+              entries_.begin() + static_cast<std::ptrdiff_t>(end[k]), [](const Entry& x, const Entry& y) {
+                return !same_key(x.key, y.key) ? key_less(x.key, y.key) : x.code < y.code;
+              });
   for (std::size_t i = 0; i < entries_.size();) {
     const std::size_t n = uses(i);
     if (n > 2) {
