@@ -24,21 +24,28 @@ class MeditTokens {
  public:
   MeditTokens(std::istream& in, const std::string& label, TetMesh& mesh) : reader_(in, label), mesh_(mesh) {}
 
-  // The next word, or empty at end of file.
+  // The next word, or empty at end of file. A view into the reader's line
+  // (valid until the next line is read), found without copying the line or
+  // splitting it into a vector: those allocations took a third of reading.
   std::string_view next() {
-    while (index_ >= words_.size()) {
-      if (!reader_.next_line()) return {};
-      std::string_view line = reader_.line();
-      const auto hash = line.find('#');
-      if (hash != std::string_view::npos) {
-        read_name_comment(line.substr(hash + 1));
-        line = line.substr(0, hash);
+    for (;;) {
+      std::size_t i = 0;
+      while (i < rest_.size() && (rest_[i] == ' ' || rest_[i] == '\t')) ++i;
+      if (i < rest_.size()) {
+        std::size_t j = i;
+        while (j < rest_.size() && rest_[j] != ' ' && rest_[j] != '\t') ++j;
+        const std::string_view word = rest_.substr(i, j - i);
+        rest_.remove_prefix(j);
+        return word;
       }
-      current_ = std::string(line);
-      words_ = split_words(current_);
-      index_ = 0;
+      if (!reader_.next_line()) return rest_ = {};
+      rest_ = reader_.line();
+      const auto hash = rest_.find('#');
+      if (hash != std::string_view::npos) {
+        read_name_comment(rest_.substr(hash + 1));
+        rest_ = rest_.substr(0, hash);
+      }
     }
-    return words_[index_++];
   }
 
   std::string_view require(const char* what) {
@@ -74,21 +81,30 @@ class MeditTokens {
 
   TextReader reader_;
   TetMesh& mesh_;
-  std::string current_;
-  std::vector<std::string_view> words_;
-  std::size_t index_ = 0;
+  std::string_view rest_;  // what is left of the current line
 };
 
+// How many of `declared` entries of `words` numbers each to reserve room for:
+// all that the input can hold (each number takes two bytes or more), so that
+// a real file's vectors never grow, while a false count in a small or piped
+// input cannot make us allocate much.
+std::size_t reservation(std::size_t declared, std::size_t words, std::uint64_t input_bytes) {
+  const std::uint64_t cap = input_bytes > 0 ? input_bytes / (2 * words) : std::uint64_t{1} << 20;
+  return static_cast<std::size_t>(std::min<std::uint64_t>(declared, cap));
+}
+
 template <std::size_t N>
-void read_elements(MeditTokens& tokens, const char* section, std::size_t vertex_count, std::size_t max_elements,
+void read_elements(MeditTokens& tokens, const char* section, std::size_t vertex_count, const MeshReadOptions& options,
                    std::vector<std::array<std::uint32_t, N>>& elements, std::vector<int>& refs) {
+  const std::size_t max_elements = options.max_elements;
   const long long count = tokens.integer("the element count");
   if (count < 0) tokens.reader().fail(std::string(section) + " count is negative");
   if (static_cast<unsigned long long>(count) > max_elements)
     tokens.reader().fail(std::string(section) + " count " + std::to_string(count) + " exceeds the limit of " +
                          std::to_string(max_elements) + " (--max-elements)");
   const std::size_t n = static_cast<std::size_t>(count);
-  elements.reserve(elements.size() + std::min<std::size_t>(n, 1u << 20));
+  elements.reserve(elements.size() + reservation(n, N + 1, options.input_bytes));
+  refs.reserve(refs.size() + reservation(n, N + 1, options.input_bytes));
   for (std::size_t i = 0; i < n; ++i) {
     std::array<std::uint32_t, N> e{};
     for (std::size_t k = 0; k < N; ++k) {
@@ -149,20 +165,19 @@ TetMesh read_medit(std::istream& in, const std::string& label, const MeshReadOpt
                              std::to_string(options.max_elements) + " (--max-elements)");
       if (!mesh.vertices.empty()) tokens.reader().fail("a second Vertices section");
       const std::size_t n = static_cast<std::size_t>(count);
-      mesh.vertices.reserve(std::min<std::size_t>(n, 1u << 20));
+      mesh.vertices.reserve(reservation(n, 4, options.input_bytes));
+      mesh.vertex_refs.reserve(reservation(n, 4, options.input_bytes));
       for (std::size_t i = 0; i < n; ++i) {
         Point p{tokens.number("x"), tokens.number("y"), tokens.number("z")};
         mesh.vertices.push_back(p);
         mesh.vertex_refs.push_back(tokens.reference());
       }
     } else if (word == "Triangles") {
-      read_elements<3>(tokens, "Triangles", mesh.vertices.size(), options.max_elements, mesh.triangles,
-                       mesh.triangle_refs);
+      read_elements<3>(tokens, "Triangles", mesh.vertices.size(), options, mesh.triangles, mesh.triangle_refs);
     } else if (word == "Tetrahedra") {
-      read_elements<4>(tokens, "Tetrahedra", mesh.vertices.size(), options.max_elements, mesh.tetrahedra,
-                       mesh.tetrahedron_refs);
+      read_elements<4>(tokens, "Tetrahedra", mesh.vertices.size(), options, mesh.tetrahedra, mesh.tetrahedron_refs);
     } else if (word == "Edges") {
-      read_elements<2>(tokens, "Edges", mesh.vertices.size(), options.max_elements, mesh.edges, mesh.edge_refs);
+      read_elements<2>(tokens, "Edges", mesh.vertices.size(), options, mesh.edges, mesh.edge_refs);
     } else if (const int width = skipped_section_width(word); width >= 0) {
       if (width == 0) continue;
       const std::string section(word);  // `word` views a line that reading the count may replace
