@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <sstream>
 
 #include "geotet/error.hpp"
@@ -16,7 +15,14 @@ namespace geotet {
 
 namespace {
 
-std::string read_all(std::istream& in) { return std::string(std::istreambuf_iterator<char>(in), {}); }
+// In 64 KB pieces: through istreambuf_iterator, a byte at a time, it took a
+// tenth of reading a .vtu.
+std::string read_all(std::istream& in) {
+  std::string content;
+  char piece[1 << 16];
+  while (in.read(piece, sizeof piece) || in.gcount() > 0) content.append(piece, static_cast<std::size_t>(in.gcount()));
+  return content;
+}
 
 }  // namespace
 

@@ -268,16 +268,18 @@ std::map<int, std::string> names_from(vtkFieldData* field_data, const char* name
 
 // A cell's subdomain or surface id from a cell array.
 int cell_ref(vtkDataArray& array, vtkIdType cell, const std::string& label) {
-  const std::string name = printable(array.GetName() ? array.GetName() : "");
+  // The name only for a message: made for every cell, it took a tenth of reading a .vtu.
+  auto name = [&] { return printable(array.GetName() ? array.GetName() : ""); };
   if (cell >= array.GetNumberOfTuples())
-    throw ParseError(label + ": cell " + std::to_string(cell), "the cell array " + name + " is shorter than the cells");
+    throw ParseError(label + ": cell " + std::to_string(cell),
+                     "the cell array " + name() + " is shorter than the cells");
   const double value = array.GetTuple1(cell);
   const std::optional<int> id = int_id(value);
   if (!id) {
     std::ostringstream shown;
     shown << std::setprecision(17) << value;
     throw ParseError(label + ": cell " + std::to_string(cell),
-                     "its " + name + " value " + shown.str() + " is not an id (an int, " +
+                     "its " + name() + " value " + shown.str() + " is not an id (an int, " +
                          std::to_string(std::numeric_limits<int>::min()) + " to " +
                          std::to_string(std::numeric_limits<int>::max()) + ")");
   }
@@ -426,6 +428,13 @@ TetMesh read_vtu(const std::string& content, const std::string& label, const Mes
   vtkDataArray* surface = find_cell_array(*grid, {"surfaceids", "surfaceid"});
   if (!surface) surface = material;
   std::size_t skipped = 0, quadratic = 0;
+  std::size_t tetrahedra = 0;
+  for (vtkIdType c = 0; c < cell_count; ++c) {
+    const int type = grid->GetCellType(c);
+    tetrahedra += type == VTK_TETRA || type == VTK_QUADRATIC_TETRA;
+  }
+  mesh.tetrahedra.reserve(tetrahedra);
+  mesh.tetrahedron_refs.reserve(tetrahedra);
   vtkNew<vtkIdList> ids;
   for (vtkIdType c = 0; c < cell_count; ++c) {
     const int type = grid->GetCellType(c);
