@@ -259,7 +259,13 @@ MeshStructure check_structure(const TetMesh& mesh) {
   struct FaceUse {
     std::array<std::uint32_t, 3> v;  // sorted
     std::size_t use;
-    bool operator<(const FaceUse& o) const { return v != o.v ? v < o.v : use < o.use; }
+    // Element-wise: std::array's operators go through memcmp, a tenth of this check's time.
+    bool operator<(const FaceUse& o) const {
+      if (v[0] != o.v[0]) return v[0] < o.v[0];
+      if (v[1] != o.v[1]) return v[1] < o.v[1];
+      if (v[2] != o.v[2]) return v[2] < o.v[2];
+      return use < o.use;
+    }
   };
   auto face_use = [&](std::size_t u) {
     std::array<std::uint32_t, 3> v;
@@ -296,7 +302,9 @@ MeshStructure check_structure(const TetMesh& mesh) {
     std::sort(group.begin(), group.end());  // a face's tetrahedra before its triangles
     for (std::size_t i = 0; i < group.size();) {
       std::size_t j = i, tets = 0;
-      while (j < group.size() && group[j].v == group[i].v) tets += group[j++].use < tet_uses;
+      while (j < group.size() && group[j].v[0] == group[i].v[0] && group[j].v[1] == group[i].v[1] &&
+             group[j].v[2] == group[i].v[2])
+        tets += group[j++].use < tet_uses;
       if (tets > 2) ++s.crowded_faces;
       if (tets == 0) {
         s.stray_triangles += j - i;
