@@ -1,34 +1,15 @@
 // geo-quality: element quality of a tetrahedral mesh, gates for make and CI,
 // and the mesh's fidelity to the labelled model it came from.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <ctime>
 #include <iostream>
 
 #include "geotet/atomic_output.hpp"
 #include "geotet/cli_io.hpp"
 #include "geotet/model_io.hpp"
 #include "geotet/quality.hpp"
+#include "geotet/stopwatch.hpp"
 #include "geotet/tool.hpp"
-
-namespace {
-
-// "1.23 s (CPU 1.20 s)" since the given wall-clock and CPU times.
-struct Stopwatch {
-  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
-  std::clock_t cpu = std::clock();
-  std::string elapsed() const {
-    const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
-    const double c = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3f s (CPU %.3f s)", w, c);
-    return buf;
-  }
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   geotet::Tool tool(
@@ -76,15 +57,15 @@ int main(int argc, char** argv) {
       if (r.percentile >= 0 &&
           std::find(options.percentiles.begin(), options.percentiles.end(), r.percentile) == options.percentiles.end())
         options.percentiles.push_back(r.percentile);
-    Stopwatch clock;
+    geotet::Stopwatch clock;
     options.progress = tool.progress();
     const geotet::TetMesh mesh = input.read(tool);
     tool.detail("mesh read in " + clock.elapsed());
-    clock = Stopwatch();
+    clock = geotet::Stopwatch();
     geotet::QualityReport report = geotet::compute_quality(mesh, options, input.label());
     tool.detail("metrics and summaries in " + clock.elapsed());
     if (!against.empty()) {
-      clock = Stopwatch();
+      clock = geotet::Stopwatch();
       const geotet::SurfaceComplex model = geotet::read_models({against});
       report.fidelity = geotet::check_fidelity(mesh, model, fidelity);
       report.fidelity->model = against;

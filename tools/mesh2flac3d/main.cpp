@@ -2,6 +2,7 @@
 #include "geotet/atomic_output.hpp"
 #include "geotet/cli_io.hpp"
 #include "geotet/flac3d.hpp"
+#include "geotet/stopwatch.hpp"
 #include "geotet/tool.hpp"
 
 int main(int argc, char** argv) {
@@ -23,12 +24,20 @@ int main(int argc, char** argv) {
   tool.app().add_flag("--legacy", options.legacy,
                       "Write the FLAC3D 5 .flac3d format (zones and zone groups; no faces)");
   return tool.run(argc, argv, [&] {
+    geotet::Stopwatch clock;
     const geotet::TetMesh mesh = input.read(tool);
+    tool.detail("mesh read in " + clock.elapsed());
     options.progress = tool.progress();
     options.source = input.label();
+    clock = geotet::Stopwatch();
     geotet::AtomicOutput out(output);
     const geotet::Flac3dSummary summary = geotet::write_flac3d(out.stream(), mesh, options);
+    const double prepared = clock.seconds() - summary.write_seconds;
+    const geotet::Stopwatch committing;
     out.commit();
+    tool.detail("zones, faces and groups in " + geotet::seconds_text(prepared) + "; grid written in " +
+                geotet::seconds_text(summary.write_seconds) + ", committed (fsync, rename) in " +
+                geotet::seconds_text(committing.seconds()));
     for (const std::string& w : summary.warnings) tool.warning(w);
     if (summary.unused_vertices)
       tool.detail(std::to_string(summary.unused_vertices) + " vertices used by no tetrahedron were left out");

@@ -45,6 +45,7 @@ struct Flac3dSummary {
   std::vector<Flac3dGroup> zone_groups;
   std::vector<Flac3dGroup> face_groups;  // surfaces first, then the skin sides
   std::vector<std::string> warnings;
+  double write_seconds = 0;  // wall time of writing the text; the rest was checks, faces and groups
 };
 
 // Writes the grid straight to `out` (nothing is written before every check

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <map>
 #include <utility>
 
@@ -185,6 +186,7 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
     summary.faces = face_vertices.size();
   }
 
+  const auto writing = std::chrono::steady_clock::now();
   BufferedWriter w(out);
   ThrottledProgress shown(options.progress, "writing");
   const std::size_t lines = mesh.vertices.size() + mesh.tetrahedra.size() + face_vertices.size();
@@ -231,6 +233,7 @@ Flac3dSummary write_flac3d(std::ostream& out, const TetMesh& mesh, const Flac3dO
     write_groups(w, "FGROUP", skin_groups, "\"Skin\"", summary.face_groups, "Skin");
   }
   w.flush();
+  summary.write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - writing).count();
   return summary;
 }
 
