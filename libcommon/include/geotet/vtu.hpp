@@ -4,7 +4,8 @@
 // Written grids hold the tetrahedra (right-handed, like FLAC3D zones), an
 // Int32 cell array "MaterialIDs" (the subdomain id, as OpenGeoSys expects),
 // the subdomain ids and names as field data and, on request, per-cell quality
-// metrics. Files are binary, appended and zlib-compressed.
+// metrics. Files are binary and appended, zlib-compressed unless asked
+// otherwise (VtkCompression).
 //
 // Names: field data "SubdomainIds" (Int32, the ids) and "SubdomainNames", an
 // Int32 array of one tuple with one component per subdomain: component k holds
@@ -27,10 +28,22 @@ struct CellArray {
   std::vector<double> values;  // one per tetrahedron
 };
 
+// How VTK compresses the appended data. VTK's default, zlib at level 5,
+// takes most of the time of writing a .vtu (2.5 s for the 135 MB of a
+// 2.7M-tetrahedron grid, one core); zlib at level 1 gives about the same size
+// in 40 percent of the time, lz4 files 2.5 times larger in a tenth of it,
+// lzma the smallest files in six times the time. VTK and ParaView read all
+// four; meshio 5 reads all but lz4.
+struct VtkCompression {
+  enum Method { zlib, lz4, lzma, none } method = zlib;
+  int level = 5;  // 1 (fastest) to 9 (smallest); ignored without compression
+};
+
 struct VtuWriteOptions {
   // Write the "SubdomainNames" array; "SubdomainIds" is written either way.
   bool names = true;
   std::vector<CellArray> cell_arrays;
+  VtkCompression compression;
   ProgressCallback progress;  // "writing", from VTK's progress events
 };
 
@@ -58,7 +71,7 @@ struct VtpSummary {
 // "SurfaceNames"/"SurfaceIds" (laid out like the subdomains'). A mesh without triangles gets its boundary,
 // one id per skin side (classify_skin) named by the side.
 VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool names = true,
-                              double break_angle_deg = 45.0);
+                              double break_angle_deg = 45.0, const VtkCompression& compression = {});
 
 // A .vtu (`content` is the whole file). Tetrahedra and triangles are kept
 // (quadratic ones by their corners), vertex and line cells skipped, other

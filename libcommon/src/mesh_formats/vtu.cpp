@@ -182,12 +182,19 @@ class ProgressObserver {
 };
 
 template <class Writer>
-void write_with(Writer& writer, const std::string& path, const char* what, const ProgressCallback& progress = {}) {
+void write_with(Writer& writer, const std::string& path, const char* what, const VtkCompression& compression,
+                const ProgressCallback& progress = {}) {
   const ProgressObserver observer(writer, progress);
   writer->SetFileName(path.c_str());
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
-  writer->SetCompressorTypeToZLib();
+  switch (compression.method) {
+    case VtkCompression::zlib: writer->SetCompressorTypeToZLib(); break;
+    case VtkCompression::lz4: writer->SetCompressorTypeToLZ4(); break;
+    case VtkCompression::lzma: writer->SetCompressorTypeToLZMA(); break;
+    case VtkCompression::none: writer->SetCompressorTypeToNone(); break;
+  }
+  if (compression.method != VtkCompression::none) writer->SetCompressionLevel(compression.level);
   writer->SetHeaderTypeToUInt64();
   auto errors = observe(writer);
   const QuietVtk quiet;
@@ -337,13 +344,14 @@ VtuSummary write_vtu(const std::string& path, const TetMesh& mesh, const VtuWrit
   add_names(grid->GetFieldData(), "SubdomainNames", "SubdomainIds", names, options.names, summary.warnings);
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
-  write_with(writer, path, "unstructured grid", options.progress);
+  write_with(writer, path, "unstructured grid", options.compression, options.progress);
   summary.points = used.size();
   summary.cells = mesh.tetrahedra.size();
   return summary;
 }
 
-VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool names, double break_angle_deg) {
+VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool names, double break_angle_deg,
+                              const VtkCompression& compression) {
   VtpSummary summary;
   std::vector<Triangle> triangles = mesh.triangles;
   std::vector<int> refs = mesh.triangle_refs;
@@ -383,7 +391,7 @@ VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool
   add_names(polydata->GetFieldData(), "SurfaceNames", "SurfaceIds", surface_names, names, summary.warnings);
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(polydata);
-  write_with(writer, path, "surfaces");
+  write_with(writer, path, "surfaces", compression);
   summary.points = used.size();
   summary.triangles = triangles.size();
   return summary;
