@@ -330,8 +330,9 @@ VtuSummary write_vtu(const std::string& path, const TetMesh& mesh, const VtuWrit
   for (const CellArray& a : options.cell_arrays) {
     vtkNew<vtkDoubleArray> values;
     values->SetName(a.name.c_str());
-    values->SetNumberOfValues(static_cast<vtkIdType>(a.values.size()));
-    for (std::size_t i = 0; i < a.values.size(); ++i) values->SetValue(static_cast<vtkIdType>(i), a.values[i]);
+    // VTK only reads them, so it gets the values themselves, not a copy: the 12
+    // metrics of a 2.7M-tetrahedron mesh are 260 MB (save = 1: VTK does not free them).
+    values->SetArray(const_cast<double*>(a.values.data()), static_cast<vtkIdType>(a.values.size()), 1);
     grid->GetCellData()->AddArray(values);
   }
   // Every subdomain the cells use, named or not, so that the ids list is complete.
