@@ -1,18 +1,33 @@
 #!/usr/bin/env bash
-# Benchmarks mesh2flac3d and mesh2vtu on a structured box of N^3 cubes split
-# into 6 tetrahedra each (N=55: 998,250 tetrahedra; two strata, an interface
-# and the boundary triangles), and prints a table: wall time, peak memory
-# (resident set), output size.
+# Benchmarks mesh2flac3d, mesh2vtu and geo-quality on a structured box of N^3
+# cubes split into 6 tetrahedra each (N=55: 998,250 tetrahedra; N=77:
+# 2,739,198; two strata, an interface and the boundary triangles) and on
+# make_tet_grid.cpp's jittered grid of the same size (17-digit coordinates,
+# as geo-mesh writes them), and prints a table: wall and CPU seconds, peak
+# memory (resident set), output size, and the phases the tools time at -v:
+# reading the input, and writing the output (for .f3grid, formatting plus
+# the fsync and rename of the commit; for .vtu, VTK's writer, which
+# compresses with zlib), each with its MB/s (input or output bytes over the
+# phase's wall time), and work_s between them (geo-quality's metrics and
+# summaries, mesh2flac3d's checks, faces and groups, mesh2vtu's --quality
+# metrics). "-" where a tool does not time the phase (older builds).
 #
-# usage: bench/bench_convert.sh [BIN_DIR] [N]   (default: build/bin, 55)
+# usage: bench/bench_convert.sh [BIN_DIR] [N] [BASELINE_BIN_DIR]   (default: build/bin, 55)
+# With BASELINE_BIN_DIR, every run is also done with those tools, in
+# interleaved rounds, and each row shows both and the ratio baseline / BIN_DIR.
+# ROUNDS=3 (default 1): the fastest of that many rounds per row.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${1:-$root/build/bin}
 n=${2:-55}
+base=${3:-}
+rounds=${ROUNDS:-1}
 work=$(mktemp -d "${TMPDIR:-/tmp}/geotet-bench.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-for tool in mesh2flac3d mesh2vtu; do
-  [ -x "$bin/$tool" ] || { echo "bench_convert: $bin/$tool is missing; build it first" >&2; exit 2; }
+for dir in "$bin" ${base:+"$base"}; do
+  for tool in mesh2flac3d mesh2vtu geo-quality; do
+    [ -x "$dir/$tool" ] || { echo "bench_convert: $dir/$tool is missing; build it first" >&2; exit 2; }
+  done
 done
 [ -x /usr/bin/time ] || { echo "bench_convert: /usr/bin/time is missing (Debian: time)" >&2; exit 2; }
 
@@ -59,22 +74,91 @@ with open(path, "w") as f:
         f.write("".join(rows))
     f.write("End\n")
 EOF
+c++ -O2 -std=c++17 -o "$work/make_tet_grid" "$root/bench/make_tet_grid.cpp"
+"$work/make_tet_grid" "$n" > "$work/grid.mesh"
 tets=$((6 * n * n * n))
-input_mb=$(( $(stat -c %s "$work/box.mesh") / 1000000 ))
+mb() { awk "BEGIN {printf \"%.1f\", $(stat -c %s "$1") / 1e6}"; }
 
-measure() {  # label output command...
-  local label=$1 output=$2
-  shift 2
-  /usr/bin/time -f "%e %M" -o "$work/time" "$@" >/dev/null
-  read -r seconds kb < "$work/time"
-  local size=$(( $(stat -c %s "$output") / 1000000 ))
-  printf '%-38s %9s %10s %10s\n' "$label" "$seconds" "$((kb / 1024))" "$size"
+# The .vtu the "from the .vtu" row reads: one, from BIN_DIR, for both builds.
+"$bin/mesh2vtu" "$work/box.mesh" -o "$work/input.vtu"
+
+# run LABEL INPUT OUTPUT TOOL ARGS...: one run of each build; keeps the
+# fastest per build in $work/LABEL.<build> as "wall cpu peak_mb read_s write_s".
+run() {
+  local label=$1 input=$2 output=$3 tool=$4
+  shift 4
+  local build dir builds=(new ${base:+old})
+  [ -n "${NEW_ONLY:-}" ] && builds=(new)
+  for build in "${builds[@]}"; do
+    dir=$bin
+    [ "$build" = old ] && dir=$base
+    # geo-quality exits 1 for the box's inverted tetrahedra; that is not a failure here.
+    /usr/bin/time -f "TIME %e %U %S %M" "$dir/$tool" -v "$@" 2> "$work/log" > /dev/null || [ "$tool" = geo-quality ]
+    local wall cpu kb read_s work_s write_s commit_s
+    read -r _ wall user sys kb < <(grep '^TIME ' "$work/log")
+    cpu=$(awk "BEGIN {printf \"%.2f\", $user + $sys}")
+    read_s=$(sed -n 's/.*mesh read in \([0-9.]*\) s.*/\1/p' "$work/log")
+    work_s=$(sed -n 's/.*\(metrics and summaries\|metrics\|zones, faces and groups\) in \([0-9.]*\) s.*/\2/p' "$work/log")
+    write_s=$(sed -n 's/.*grid written in \([0-9.]*\) s.*/\1/p' "$work/log")
+    commit_s=$(sed -n 's/.*committed (fsync, rename) in \([0-9.]*\) s.*/\1/p' "$work/log")
+    [ -n "$write_s" ] && [ -n "$commit_s" ] && write_s=$(awk "BEGIN {print $write_s + $commit_s}")
+    local line="$wall $cpu $((kb / 1024)) ${read_s:--} ${work_s:--} ${write_s:--}"
+    local file="$work/$label.$build"
+    if [ ! -f "$file" ] || awk "BEGIN {exit !($wall < $(cut -d' ' -f1 "$file"))}"; then echo "$line" > "$file"; fi
+  done
+  echo "$(mb "$input") $( [ "$output" = - ] && echo - || mb "$output")" > "$work/$label.sizes"
 }
 
-echo "box of $n^3 cubes: $tets tetrahedra, input $input_mb MB (Medit)"
-printf '%-38s %9s %10s %10s\n' "run" "seconds" "peak MB" "output MB"
-measure "mesh2flac3d (.f3grid)" "$work/box.f3grid" "$bin/mesh2flac3d" "$work/box.mesh" -o "$work/box.f3grid"
-measure "mesh2flac3d --legacy (.flac3d)" "$work/box.flac3d" "$bin/mesh2flac3d" --legacy "$work/box.mesh" -o "$work/box.flac3d"
-measure "mesh2vtu --surfaces" "$work/box.vtu" "$bin/mesh2vtu" "$work/box.mesh" -o "$work/box.vtu" --surfaces "$work/box.vtp"
-measure "mesh2vtu --quality" "$work/box_q.vtu" "$bin/mesh2vtu" --quality "$work/box.mesh" -o "$work/box_q.vtu"
-measure "mesh2flac3d from the .vtu" "$work/box2.f3grid" "$bin/mesh2flac3d" "$work/box.vtu" -o "$work/box2.f3grid"
+labels=(f3grid legacy vtu vtu_quality from_vtu quality_box grid_f3grid quality_grid vtu_zlib1 vtu_lz4 vtu_none)
+for ((r = 0; r < rounds; ++r)); do
+  run f3grid "$work/box.mesh" "$work/box.f3grid" mesh2flac3d "$work/box.mesh" -o "$work/box.f3grid"
+  run legacy "$work/box.mesh" "$work/box.flac3d" mesh2flac3d --legacy "$work/box.mesh" -o "$work/box.flac3d"
+  run vtu "$work/box.mesh" "$work/box.vtu" mesh2vtu "$work/box.mesh" -o "$work/box.vtu" --surfaces "$work/box.vtp"
+  run vtu_quality "$work/box.mesh" "$work/box_q.vtu" mesh2vtu --quality "$work/box.mesh" -o "$work/box_q.vtu"
+  run from_vtu "$work/input.vtu" "$work/box2.f3grid" mesh2flac3d "$work/input.vtu" -o "$work/box2.f3grid"
+  run quality_box "$work/box.mesh" - geo-quality "$work/box.mesh" -o "$work/box_quality.txt"
+  run grid_f3grid "$work/grid.mesh" "$work/grid.f3grid" mesh2flac3d "$work/grid.mesh" -o "$work/grid.f3grid"
+  run quality_grid "$work/grid.mesh" - geo-quality "$work/grid.mesh" -o "$work/grid_quality.txt"
+  # mesh2vtu's --compression (BIN_DIR only: older builds have no such option).
+  for c in "zlib1 --compression-level 1" "lz4 --compression lz4" "none --compression none"; do
+    read -r name args <<<"$c"
+    # shellcheck disable=SC2086
+    NEW_ONLY=1 run "vtu_$name" "$work/box.mesh" "$work/box_$name.vtu" mesh2vtu "$work/box.mesh" -o "$work/box_$name.vtu" $args
+  done
+done
+
+title() {
+  case $1 in
+    f3grid) echo "mesh2flac3d (.f3grid)" ;;
+    legacy) echo "mesh2flac3d --legacy (.flac3d)" ;;
+    vtu) echo "mesh2vtu --surfaces" ;;
+    vtu_quality) echo "mesh2vtu --quality" ;;
+    from_vtu) echo "mesh2flac3d from the .vtu" ;;
+    quality_box) echo "geo-quality" ;;
+    grid_f3grid) echo "grid: mesh2flac3d (.f3grid)" ;;
+    quality_grid) echo "grid: geo-quality" ;;
+    vtu_zlib1) echo "mesh2vtu --compression-level 1" ;;
+    vtu_lz4) echo "mesh2vtu --compression lz4" ;;
+    vtu_none) echo "mesh2vtu --compression none" ;;
+  esac
+}
+rate() { [ "$1" = - ] || [ "$2" = - ] && echo - || awk "BEGIN {printf \"%.0f\", $1 / ($2 > 0 ? $2 : 1e-9)}"; }
+
+echo "box of $n^3 cubes: $tets tetrahedra, input $(mb "$work/box.mesh") MB (Medit); grid: make_tet_grid $n," \
+  "$(mb "$work/grid.mesh") MB; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), fastest of $rounds round(s)"
+header='%-30s %7s %6s %7s %6s %6s %6s %8s %6s %7s %8s'
+printf "$header" run seconds cpu_s peak_MB in_MB out_MB read_s read_MBs work_s write_s write_MBs
+[ -n "$base" ] && printf ' | %7s %6s %7s %8s %9s' base_s cpu_s peak_MB read_MBs write_MBs
+echo
+for label in "${labels[@]}"; do
+  read -r in_mb out_mb < "$work/$label.sizes"
+  read -r wall cpu peak read_s work_s write_s < "$work/$label.new"
+  printf "$header" "$(title "$label")" "$wall" "$cpu" "$peak" "$in_mb" "$out_mb" "$read_s" "$(rate "$in_mb" "$read_s")" \
+    "$work_s" "$write_s" "$(rate "$out_mb" "$write_s")"
+  if [ -n "$base" ] && [ -f "$work/$label.old" ]; then
+    read -r bwall bcpu bpeak bread_s _ bwrite_s < "$work/$label.old"
+    printf ' | %7s %6s %7s %8s %9s  x%s' "$bwall" "$bcpu" "$bpeak" "$(rate "$in_mb" "$bread_s")" \
+      "$(rate "$out_mb" "$bwrite_s")" "$(awk "BEGIN {printf \"%.2f\", $bwall / $wall}")"
+  fi
+  echo
+done
