@@ -49,13 +49,13 @@ int main(int argc, char** argv) {
       ->check(geotet::cli::number_in(0, 180));
   tool.app()
       .add_option("--compression", compression,
-                  "How VTK compresses the data: zlib (VTK's default), lz4 (ten times faster, files 2.5 times "
+                  "How VTK compresses the data: zlib (VTK's default), lz4 (a third of the time, files 2.5 times "
                   "larger; meshio 5 cannot read it), lzma (smallest, slowest), none")
       ->check(CLI::IsMember({"zlib", "lz4", "lzma", "none"}))
       ->default_val("zlib");
   tool.app()
       .add_option("--compression-level", options.compression.level,
-                  "1 (fastest) to 9 (smallest); zlib at 1 is about as small as at 5 in 40 percent of the time")
+                  "1 (fastest) to 9 (smallest); zlib at 1 is about as small as at 5 in half the time")
       ->check(CLI::Range(1, 9))
       ->default_val(5);
   return tool.run(argc, argv, [&] {

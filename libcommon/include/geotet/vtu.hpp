@@ -29,10 +29,11 @@ struct CellArray {
 };
 
 // How VTK compresses the appended data. VTK's default, zlib at level 5,
-// takes most of the time of writing a .vtu (2.5 s for the 135 MB of a
-// 2.7M-tetrahedron grid, one core); zlib at level 1 gives about the same size
-// in 40 percent of the time, lz4 files 2.5 times larger in a tenth of it,
-// lzma the smallest files in six times the time. VTK and ParaView read all
+// takes most of the time of writing a .vtu: 2.3 s of mesh2vtu's 3.1 s for the
+// 135 MB of data of the 2.7M-tetrahedron bench box, on one core. zlib at level
+// 1 gives about the same size in half the time, lz4 files 2.5 times larger in
+// 30 percent of it; lzma the smallest files, slowest by far
+// (bench/results/convert-2026-12-21-2ca86cd.md). VTK and ParaView read all
 // four; meshio 5 reads all but lz4.
 struct VtkCompression {
   enum Method { zlib, lz4, lzma, none } method = zlib;
