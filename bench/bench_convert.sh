@@ -106,7 +106,9 @@ run() {
     local file="$work/$label.$build"
     if [ ! -f "$file" ] || awk "BEGIN {exit !($wall < $(cut -d' ' -f1 "$file"))}"; then echo "$line" > "$file"; fi
   done
-  echo "$(mb "$input") $( [ "$output" = - ] && echo - || mb "$output")" > "$work/$label.sizes"
+  local out_mb=-
+  [ "$output" = - ] || out_mb=$(mb "$output")
+  echo "$(mb "$input") $out_mb" > "$work/$label.sizes"
 }
 
 labels=(f3grid legacy vtu vtu_quality from_vtu quality_box grid_f3grid quality_grid vtu_zlib1 vtu_lz4 vtu_none)
@@ -142,18 +144,24 @@ title() {
     vtu_none) echo "mesh2vtu --compression none" ;;
   esac
 }
-rate() { [ "$1" = - ] || [ "$2" = - ] && echo - || awk "BEGIN {printf \"%.0f\", $1 / ($2 > 0 ? $2 : 1e-9)}"; }
+rate() {
+  if [ "$1" = - ] || [ "$2" = - ]; then echo -; else awk "BEGIN {printf \"%.0f\", $1 / ($2 > 0 ? $2 : 1e-9)}"; fi
+}
 
 echo "box of $n^3 cubes: $tets tetrahedra, input $(mb "$work/box.mesh") MB (Medit); grid: make_tet_grid $n," \
   "$(mb "$work/grid.mesh") MB; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), fastest of $rounds round(s)"
-header='%-30s %7s %6s %7s %6s %6s %6s %8s %6s %7s %8s'
-printf "$header" run seconds cpu_s peak_MB in_MB out_MB read_s read_MBs work_s write_s write_MBs
+# One format for the header and the rows.
+cells() {
+  # shellcheck disable=SC2059
+  printf '%-30s %7s %6s %7s %6s %6s %6s %8s %6s %7s %8s' "$@"
+}
+cells run seconds cpu_s peak_MB in_MB out_MB read_s read_MBs work_s write_s write_MBs
 [ -n "$base" ] && printf ' | %7s %6s %7s %8s %9s' base_s cpu_s peak_MB read_MBs write_MBs
 echo
 for label in "${labels[@]}"; do
   read -r in_mb out_mb < "$work/$label.sizes"
   read -r wall cpu peak read_s work_s write_s < "$work/$label.new"
-  printf "$header" "$(title "$label")" "$wall" "$cpu" "$peak" "$in_mb" "$out_mb" "$read_s" "$(rate "$in_mb" "$read_s")" \
+  cells "$(title "$label")" "$wall" "$cpu" "$peak" "$in_mb" "$out_mb" "$read_s" "$(rate "$in_mb" "$read_s")" \
     "$work_s" "$write_s" "$(rate "$out_mb" "$write_s")"
   if [ -n "$base" ] && [ -f "$work/$label.old" ]; then
     read -r bwall bcpu bpeak bread_s _ bwrite_s < "$work/$label.old"
