@@ -109,4 +109,23 @@ expect_in err "mesh2vtu: error: nonexistent.msh: cannot open the file"
 run 0 mesh2flac3d box.vtu -o from_vtu.f3grid
 expect_in from_vtu.f3grid 'ZGROUP "clay cap" SLOT "Default"'
 [ "$(grep -c '^Z T4 ' from_vtu.f3grid)" = 384 ] || fail "expected 384 zones from the .vtu"
+# --compression and --compression-level: each grid names its compressor and
+# reads back (through VTK, into mesh2flac3d) as the same zones and groups.
+grep -v '^\*' from_vtu.f3grid >from_vtu.body
+for c in "none" "lz4 vtkLZ4DataCompressor" "lzma vtkLZMADataCompressor" "zlib vtkZLibDataCompressor"; do
+  set -- $c
+  run 0 mesh2vtu --compression "$1" --compression-level 1 "$DATA/box.mesh" -o "c_$1.vtu" --surfaces "c_$1.vtp"
+  if [ "$1" = none ]; then
+    expect_not_in "c_$1.vtu" 'compressor='
+  else
+    head -c 300 "c_$1.vtu" | grep -q "compressor=\"$2\"" || fail "c_$1.vtu does not name $2"
+  fi
+  run 0 mesh2flac3d "c_$1.vtu" -o "c_$1.f3grid"
+  grep -v '^\*' "c_$1.f3grid" | cmp -s - from_vtu.body || fail "the grid written with --compression $1 reads back otherwise"
+done
+run 2 mesh2vtu --compression zstd "$DATA/box.mesh" -o bad.vtu
+expect_in err "--compression"
+run 2 mesh2vtu --compression-level 0 "$DATA/box.mesh" -o bad.vtu
+expect_in err "--compression-level"
+[ ! -e bad.vtu ] || fail "a rejected option left bad.vtu"
 echo "convert: ok"
