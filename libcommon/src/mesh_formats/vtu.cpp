@@ -182,12 +182,19 @@ class ProgressObserver {
 };
 
 template <class Writer>
-void write_with(Writer& writer, const std::string& path, const char* what, const ProgressCallback& progress = {}) {
+void write_with(Writer& writer, const std::string& path, const char* what, const VtkCompression& compression,
+                const ProgressCallback& progress = {}) {
   const ProgressObserver observer(writer, progress);
   writer->SetFileName(path.c_str());
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
-  writer->SetCompressorTypeToZLib();
+  switch (compression.method) {
+    case VtkCompression::zlib: writer->SetCompressorTypeToZLib(); break;
+    case VtkCompression::lz4: writer->SetCompressorTypeToLZ4(); break;
+    case VtkCompression::lzma: writer->SetCompressorTypeToLZMA(); break;
+    case VtkCompression::none: writer->SetCompressorTypeToNone(); break;
+  }
+  if (compression.method != VtkCompression::none) writer->SetCompressionLevel(compression.level);
   writer->SetHeaderTypeToUInt64();
   auto errors = observe(writer);
   const QuietVtk quiet;
@@ -268,16 +275,18 @@ std::map<int, std::string> names_from(vtkFieldData* field_data, const char* name
 
 // A cell's subdomain or surface id from a cell array.
 int cell_ref(vtkDataArray& array, vtkIdType cell, const std::string& label) {
-  const std::string name = printable(array.GetName() ? array.GetName() : "");
+  // The name only for a message: made for every cell, it took a tenth of reading a .vtu.
+  auto name = [&] { return printable(array.GetName() ? array.GetName() : ""); };
   if (cell >= array.GetNumberOfTuples())
-    throw ParseError(label + ": cell " + std::to_string(cell), "the cell array " + name + " is shorter than the cells");
+    throw ParseError(label + ": cell " + std::to_string(cell),
+                     "the cell array " + name() + " is shorter than the cells");
   const double value = array.GetTuple1(cell);
   const std::optional<int> id = int_id(value);
   if (!id) {
     std::ostringstream shown;
     shown << std::setprecision(17) << value;
     throw ParseError(label + ": cell " + std::to_string(cell),
-                     "its " + name + " value " + shown.str() + " is not an id (an int, " +
+                     "its " + name() + " value " + shown.str() + " is not an id (an int, " +
                          std::to_string(std::numeric_limits<int>::min()) + " to " +
                          std::to_string(std::numeric_limits<int>::max()) + ")");
   }
@@ -321,8 +330,9 @@ VtuSummary write_vtu(const std::string& path, const TetMesh& mesh, const VtuWrit
   for (const CellArray& a : options.cell_arrays) {
     vtkNew<vtkDoubleArray> values;
     values->SetName(a.name.c_str());
-    values->SetNumberOfValues(static_cast<vtkIdType>(a.values.size()));
-    for (std::size_t i = 0; i < a.values.size(); ++i) values->SetValue(static_cast<vtkIdType>(i), a.values[i]);
+    // VTK only reads them, so it gets the values themselves, not a copy: the 12
+    // metrics of a 2.7M-tetrahedron mesh are 260 MB (save = 1: VTK does not free them).
+    values->SetArray(const_cast<double*>(a.values.data()), static_cast<vtkIdType>(a.values.size()), 1);
     grid->GetCellData()->AddArray(values);
   }
   // Every subdomain the cells use, named or not, so that the ids list is complete.
@@ -335,13 +345,14 @@ VtuSummary write_vtu(const std::string& path, const TetMesh& mesh, const VtuWrit
   add_names(grid->GetFieldData(), "SubdomainNames", "SubdomainIds", names, options.names, summary.warnings);
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
-  write_with(writer, path, "unstructured grid", options.progress);
+  write_with(writer, path, "unstructured grid", options.compression, options.progress);
   summary.points = used.size();
   summary.cells = mesh.tetrahedra.size();
   return summary;
 }
 
-VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool names, double break_angle_deg) {
+VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool names, double break_angle_deg,
+                              const VtkCompression& compression) {
   VtpSummary summary;
   std::vector<Triangle> triangles = mesh.triangles;
   std::vector<int> refs = mesh.triangle_refs;
@@ -381,7 +392,7 @@ VtpSummary write_surfaces_vtp(const std::string& path, const TetMesh& mesh, bool
   add_names(polydata->GetFieldData(), "SurfaceNames", "SurfaceIds", surface_names, names, summary.warnings);
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(polydata);
-  write_with(writer, path, "surfaces");
+  write_with(writer, path, "surfaces", compression);
   summary.points = used.size();
   summary.triangles = triangles.size();
   return summary;
@@ -426,6 +437,13 @@ TetMesh read_vtu(const std::string& content, const std::string& label, const Mes
   vtkDataArray* surface = find_cell_array(*grid, {"surfaceids", "surfaceid"});
   if (!surface) surface = material;
   std::size_t skipped = 0, quadratic = 0;
+  std::size_t tetrahedra = 0;
+  for (vtkIdType c = 0; c < cell_count; ++c) {
+    const int type = grid->GetCellType(c);
+    tetrahedra += type == VTK_TETRA || type == VTK_QUADRATIC_TETRA;
+  }
+  mesh.tetrahedra.reserve(tetrahedra);
+  mesh.tetrahedron_refs.reserve(tetrahedra);
   vtkNew<vtkIdList> ids;
   for (vtkIdType c = 0; c < cell_count; ++c) {
     const int type = grid->GetCellType(c);
