@@ -111,13 +111,13 @@ template <class T>
 struct HasEraseCounter<T, std::void_t<decltype(std::declval<const T&>().erase_counter())>> : std::true_type {};
 
 // cgal_adapter.hpp, entry 9: the sequential refinement with the parallel
-// one's lazy queues (whose cells carry an erase counter) and its far sphere
-// (24 points, which refine_mesh_3 adds to the first refinement).
+// one's lazy queues, whose cells and vertices carry an erase counter.
 TEST(CgalAdapter, SequentialRefinementAsConfigured) {
   static_assert(HasEraseCounter<C3t3::Triangulation::Cell>::value,
                 "the sequential cells have no erase counter: the lazy refinement queue is not configured");
   static_assert(HasEraseCounter<C3t3::Triangulation::Vertex>::value,
                 "the sequential vertices have no erase counter: the lazy refinement queue is not configured");
+  // And a refinement runs with it (the queue's type is CGAL's choice from the macro).
   const SurfaceComplex complex = read_models({std::string(GEOTET_SOURCE_DIR) + "/testdata/layercake.gtc"});
   CGAL::get_default_random() = CGAL::Random(0);
   CGAL::Random random(0);
@@ -129,10 +129,9 @@ TEST(CgalAdapter, SequentialRefinementAsConfigured) {
   const Criteria criteria(P::facet_angle = 25, P::facet_size = 20, P::facet_distance = 2, P::cell_radius_edge_ratio = 3,
                           P::cell_size = 20);
   cgal_adapter::add_initial_points_if_needed(c3t3, *built.domain, criteria);
-  ASSERT_EQ(c3t3.number_of_far_points(), 0u);
   CGAL::refine_mesh_3(c3t3, *built.domain, criteria, P::no_exude(), P::no_perturb(), P::no_reset_c3t3());
   EXPECT_GT(c3t3.number_of_cells_in_complex(), 100u);
-  EXPECT_EQ(c3t3.number_of_far_points(), 24u) << "the sequential refinement added no far sphere";
+  EXPECT_EQ(c3t3.number_of_far_points(), 0u) << "a far sphere is configured (cgal_adapter.hpp, entry 9)";
 }
 
 TEST(CgalAdapter, BallRulesAreCgals) {

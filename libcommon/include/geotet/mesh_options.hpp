@@ -74,10 +74,10 @@ struct MeshOptions {
   // CGAL's exuder is off by default too: our sliver removal does its work.
   // Measured with one thread (bench/bench_one_thread.sh on the testdata
   // models and RING A1, A2, A5; bench/results/one-thread-*): without it the
-  // smallest angle is at most 0.7 degrees lower (the layer cake's 17.4
-  // against 21.1 aside), radius ratio p5 and median within 0.02 and 0.002,
-  // and the run up to 2.2 s (A2) or 18 percent (faulted at cell size 2.2)
-  // shorter.
+  // smallest angle at most 0.8 degrees lower (higher on some models; the layer
+  // cake's 17.4 against 21.1 once), radius ratio p5 and median within 0.02
+  // and 0.002, and the run up to 2.2 s (A2) or a quarter (faulted at cell
+  // size 2.2) shorter.
   OptimiserSettings exude{false, 0, 0, 15};
   // Our sliver removal after CGAL's optimisers (improve.hpp).
   bool improve = true;

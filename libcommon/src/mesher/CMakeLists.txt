@@ -25,8 +25,7 @@ target_compile_definitions(geotet_cgal_mesh_3 INTERFACE
   CGAL_CONCURRENT_COMPACT_CONTAINER_APPROXIMATE_SIZE=1
   # The sequential refinement's queues as the parallel one's: lazy, sorted
   # (cgal_adapter.hpp, entry 9).
-  CGAL_MESH_3_USE_LAZY_SORTED_REFINEMENT_QUEUE=1
-  CGAL_SEQUENTIAL_MESH_3_ADD_OUTSIDE_POINTS_ON_A_FAR_SPHERE=1)
+  CGAL_MESH_3_USE_LAZY_SORTED_REFINEMENT_QUEUE=1)
 target_link_libraries(geotet_mesher
   PUBLIC geotet_common
   PRIVATE geotet_cgal_mesh_3)

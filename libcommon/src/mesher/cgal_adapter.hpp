@@ -13,23 +13,21 @@
 #error "GeoTet's mesher is written against CGAL 5.5.x (Debian 12 has 5.5.1); see docs/DEVELOPING.md"
 #endif
 
-// 9. Two of Mesh_3's configuration macros, for the sequential refinement
+// 9. One of Mesh_3's configuration macros, for the sequential refinement
 // (--threads 1), set for every translation unit that builds the complex by
-// CMake's geotet_cgal_mesh_3 target (they change classes: one definition):
+// CMake's geotet_cgal_mesh_3 target (it changes classes: one definition):
 // CGAL_MESH_3_USE_LAZY_SORTED_REFINEMENT_QUEUE, the parallel refinement's
-// queues (sorted, stale entries skipped when taken) instead of a double map
-// updated on every change; CGAL_SEQUENTIAL_MESH_3_ADD_OUTSIDE_POINTS_ON_A_FAR_SPHERE,
-// the parallel refinement's 24 points on a far sphere (its count per core is
-// the parallel one's: it would depend on the machine), so that no bounding
-// tetrahedron touches the infinite vertex. Together, on one thread, the
-// refinement 1.25 to 1.5 times faster where the cells dominate (faulted at
-// cell size 2.2, RING A1 at sizes 250), about as fast where the surfaces do
-// (RING A1, A2 at their defaults: 0.9 and 1.0), the same quality
-// (bench/bench_one_thread.sh).
-// Both are in 5.5's Mesh_3/config.h and Refine_cells_3.h; a move checks that
-// they still exist (CgalAdapter.SequentialRefinementAsConfigured fails if not).
-#if !defined(CGAL_MESH_3_USE_LAZY_SORTED_REFINEMENT_QUEUE) || \
-    !defined(CGAL_SEQUENTIAL_MESH_3_ADD_OUTSIDE_POINTS_ON_A_FAR_SPHERE)
+// queues (sorted, stale entries skipped when taken) instead of double maps
+// updated on every change. On one thread the refinement is 1.2 to 1.5 times
+// faster where the cells dominate (faulted at cell size 2.2, RING A1 at sizes
+// 250), about as fast where the surfaces do, with the same quality
+// (bench/bench_one_thread.sh). Not taken: the far sphere of
+// CGAL_SEQUENTIAL_MESH_3_ADD_OUTSIDE_POINTS_ON_A_FAR_SPHERE, which broke the
+// mesh's invariance under a shift of the model
+// (MesherLargeCoordinates.ModelAtUtmCoordinatesGivesTheShiftedMesh). The
+// macro is in 5.5's Refine_cells_3.h and Refine_facets_3.h; a move checks that
+// it still exists (CgalAdapter.SequentialRefinementAsConfigured fails if not).
+#ifndef CGAL_MESH_3_USE_LAZY_SORTED_REFINEMENT_QUEUE
 #error "build Mesh_3 code through CMake's geotet_cgal_mesh_3 target (cgal_adapter.hpp, entry 9)"
 #endif
 

@@ -168,11 +168,10 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   // 63k at 0.51 / 0.74 with --grade 0.3: it misses the smaller triangles of
   // curved surfaces. The second refinement's rescan costs about a second on
   // A1.)
-  // The first refinement puts its far sphere's points (cgal_adapter.hpp,
-  // entry 9) where CGAL's default random generator says; the domain's ray
-  // shooting draws from it too, and the voxel locator saves some of those
-  // rays: without this reset the far points, and so the mesh, would depend
-  // on how many queries the locator answered.
+  // CGAL's parallel refinement puts its far sphere's points where CGAL's
+  // default random generator says; the domain's ray shooting draws from it
+  // too, and the voxel locator saves some of those rays: without this reset
+  // the far points would depend on how many queries the locator answered.
   CGAL::get_default_random() = CGAL::Random(0);
   live.reset();
   auto refinement_ticker = std::make_unique<PhaseTicker>(run.live_progress, run.progress, "refinement", live,
