@@ -12,8 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
-#include <queue>
 #include <tuple>
 
 #include "geotet/error.hpp"
@@ -605,28 +606,40 @@ class Validator {
       if (degree[v] == 2 && feature_ends_[i + 1].first == v)
         curves.join(edge_index(v, feature_ends_[i].second), edge_index(v, feature_ends_[i + 1].second));
     }
-    // Whether the feature curves lead from edge a to edge b within `reach` (a Dijkstra bounded by it).
+    // Whether the feature curves lead from edge a to edge b within `reach` (a
+    // Dijkstra bounded by it). Called for every pair of nearby feature edges
+    // (tens of thousands where the curve size is large): the distances live
+    // in one array, reset where the last call touched it, and the queue's
+    // storage is kept, so that a call allocates nothing.
+    std::vector<double> reached(c_.vertices.size(), std::numeric_limits<double>::infinity());
+    std::vector<std::uint32_t> touched;
+    using Item = std::pair<double, std::uint32_t>;
+    std::vector<Item> heap;
+    const auto later = std::greater<Item>();
     auto linked_within = [&](std::uint32_t a, std::uint32_t b, double reach) {
-      std::map<std::uint32_t, double> best{{edges[a][0], 0.0}, {edges[a][1], 0.0}};
-      using Item = std::pair<double, std::uint32_t>;
-      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-      queue.push({0.0, edges[a][0]});
-      queue.push({0.0, edges[a][1]});
-      while (!queue.empty()) {
-        const auto [d, v] = queue.top();
-        queue.pop();
-        if (d > best[v]) continue;
+      for (std::uint32_t v : touched) reached[v] = std::numeric_limits<double>::infinity();
+      touched.clear();
+      heap.clear();
+      auto relax = [&](std::uint32_t v, double d) {
+        if (!(d < reached[v])) return;
+        if (reached[v] == std::numeric_limits<double>::infinity()) touched.push_back(v);
+        reached[v] = d;
+        heap.push_back({d, v});
+        std::push_heap(heap.begin(), heap.end(), later);
+      };
+      relax(edges[a][0], 0.0);
+      relax(edges[a][1], 0.0);
+      while (!heap.empty()) {
+        std::pop_heap(heap.begin(), heap.end(), later);
+        const auto [d, v] = heap.back();
+        heap.pop_back();
+        if (d > reached[v]) continue;
         if (v == edges[b][0] || v == edges[b][1]) return true;
         auto range = std::equal_range(feature_ends_.begin(), feature_ends_.end(), std::make_pair(v, 0u),
                                       [](const auto& x, const auto& y) { return x.first < y.first; });
         for (auto it = range.first; it != range.second; ++it) {
           const double next = d + distance(P(v), P(it->second));
-          if (next > reach) continue;
-          auto [found, inserted] = best.emplace(it->second, next);
-          if (inserted || next < found->second) {
-            found->second = next;
-            queue.push({next, it->second});
-          }
+          if (next <= reach) relax(it->second, next);
         }
       }
       return false;
@@ -648,6 +661,10 @@ class Validator {
     std::map<std::pair<std::uint32_t, std::uint32_t>, Closest> pairs;  // by curve pair
     CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
       std::uint32_t a = x.info(), b = y.info();
+      // Edges with a common end are linked at distance 0: nothing to measure.
+      if (edges[a][0] == edges[b][0] || edges[a][0] == edges[b][1] || edges[a][1] == edges[b][0] ||
+          edges[a][1] == edges[b][1])
+        return;
       const double d = std::sqrt(CGAL::squared_distance(K::Segment_3(points_[edges[a][0]], points_[edges[a][1]]),
                                                         K::Segment_3(points_[edges[b][0]], points_[edges[b][1]])));
       if (d >= limit || linked_within(a, b, kDetourFactor * d)) return;
