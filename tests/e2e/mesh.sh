@@ -21,6 +21,13 @@ expect_in err "tetrahedra"
 run 0 geo-mesh --threads 1 --cell-size 20 --input-format gtc < "$TESTDATA/layercake.gtc"
 cp out stdin.mesh
 expect_in stdin.mesh "Tetrahedra"
+# CGAL's exuder: off by default, run with --exude (its step count a -v note).
+run 0 geo-mesh -v --threads 1 --cell-size 20 "$TESTDATA/layercake.gtc" -o noexude.mesh
+expect_not_in err "geo-mesh: exude"
+run 0 geo-mesh -v --threads 1 --cell-size 20 --exude "$TESTDATA/layercake.gtc" -o exude.mesh
+expect_in err "geo-mesh: exude: "
+expect_in err " steps of at most "
+expect_in exude.mesh "Tetrahedra"
 # Byte-identical output with one thread: e2e.determinism (the whole pipeline).
 # Two threads: a valid mesh (not necessarily the same).
 run 0 geo-mesh --threads 2 --cell-size 20 "$TESTDATA/layercake.gtc" -o parallel.mesh
