@@ -2,13 +2,16 @@
 # The bulk of the mesh, not only its worst tetrahedron: radius ratio (3r/R)
 # p5, median and minimum, dihedral angles, tetrahedra, wall time and the
 # worst stratum volume error, for
-#   - geo-mesh's defaults before the bulk stage (--smooth 0
-#     --improve-max-angle 170 --radius-edge 3, what the defaults were) and
-#     now, side by side, with the ratio of their wall times; and the defaults
-#     with --smooth 0 (the sliver removal alone, without the bulk stage) and
-#     with --grade 0.3 (cells graded from the surface triangles);
+#   - geo-mesh's defaults before the bulk work (--grade 0 --smooth 0
+#     --improve-max-angle 170 --radius-edge 3: one size per stratum, no bulk
+#     stage, what the defaults were) and now, side by side, with the ratio of
+#     their wall times; the defaults with --grade 0 (one size per stratum,
+#     the bulk stage on) and with --smooth 0 (no bulk stage);
+#   - with BASELINE=DIR, the defaults of the geo-mesh in DIR too (an older
+#     build), interleaved with the others, and its time ratio;
 #   - the same at fixed sizes (cell, facet and edge size SIZE, facet distance
-#     SIZE/10; RING A1: 250 and 25, as in facts.md);
+#     SIZE/10; RING A1: 250 and 25, as in facts.md): a cell size given is one
+#     size per stratum (no default grading);
 #   - --paper (CGAL's ODT, Lloyd, perturb, exude) at those sizes, one run
 #     (PAPER=1; it takes minutes: off by default);
 #   - TetGen -pq1.414 at a similar count where the model has a .volumes file
@@ -19,13 +22,14 @@
 # (default 3) of each configuration, interleaved; never assert on them.
 #
 #   bash bench/bench_bulk.sh [BIN_DIR] [DATA_DIR]
-#   MODELS="faulted A1" bash bench/bench_bulk.sh   # a subset
+#   MODELS="faulted A1" BASELINE=/tmp/old/build/bin bash bench/bench_bulk.sh
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${1:-$here/build/bin}
 DATA=${2:-$here/../shared/data}
 REPEAT=${REPEAT:-3}
 PAPER=${PAPER:-0}
+BASELINE=${BASELINE:-}
 THREADS=${THREADS:-0}
 MODELS=${MODELS:-"faulted layercake lens hardcorner faulted_utm A1 A2"}
 [ -x "$BIN/geo-mesh" ] || { echo "no $BIN/geo-mesh; build it first" >&2; exit 2; }
@@ -47,13 +51,14 @@ fixed_size() {
   esac
 }
 
-# mesh NAME MODEL ARGS...: the fastest of REPEAT runs; NAME.wall, NAME.err, NAME.mesh.
+# mesh NAME MODEL ARGS...: the fastest of REPEAT runs of $MESHER (default:
+# BIN's geo-mesh); NAME.wall, NAME.err, NAME.mesh.
 mesh() {
   local name=$1 model=$2 best="" i t0 t1
   shift 2
   for ((i = 0; i < REPEAT; i++)); do
     t0=$(date +%s.%N)
-    if ! "$BIN/geo-mesh" -v --threads "$THREADS" "$@" "$model" -o "$WORK/$name.mesh" 2>"$WORK/$name.err"; then
+    if ! "${MESHER:-$BIN/geo-mesh}" -v --threads "$THREADS" "$@" "$model" -o "$WORK/$name.mesh" 2>"$WORK/$name.err"; then
       echo "failed" >"$WORK/$name.wall"
       return
     fi
@@ -87,7 +92,12 @@ ratio() {
   awk -v a="$(cat "$WORK/$1.wall")" -v b="$(cat "$WORK/$2.wall")" 'BEGIN { if (a + 0 > 0 && b + 0 > 0) printf "%.2f", b / a; else print "n/a" }'
 }
 
-before=(--smooth 0 --improve-max-angle 170 --radius-edge 3)
+before=(--grade 0 --smooth 0 --improve-max-angle 170 --radius-edge 3)
+kinds="before now"
+if [ -n "$BASELINE" ]; then
+  [ -x "$BASELINE/geo-mesh" ] || { echo "no $BASELINE/geo-mesh" >&2; exit 2; }
+  kinds="before now baseline"
+fi
 header="| model      | run                                | tets     | wall s  | rr p5 | rr med | rr min | min dh | max dh | worst % |"
 rule="|------------|------------------------------------|----------|---------|-------|--------|--------|--------|--------|---------|"
 rows=()
@@ -102,8 +112,9 @@ for model in $MODELS; do
   for ((round = 0; round < REPEAT; round++)); do
     REPEAT=1 mesh "$model.before.$round" "$path" "${before[@]}"
     REPEAT=1 mesh "$model.now.$round" "$path"
+    [ -z "$BASELINE" ] || REPEAT=1 MESHER=$BASELINE/geo-mesh mesh "$model.baseline.$round" "$path"
   done
-  for kind in before now; do
+  for kind in $kinds; do
     best=""
     for ((round = 0; round < REPEAT; round++)); do
       w=$(cat "$WORK/$model.$kind.$round.wall")
@@ -116,21 +127,22 @@ for model in $MODELS; do
     done
     [ -n "$best" ] || cp "$WORK/$model.$kind.0.wall" "$WORK/$model.$kind.wall"
   done
-  rows+=("$(row "$model" "defaults before the bulk stage" "$model.before")")
+  rows+=("$(row "$model" "defaults before the bulk work" "$model.before")")
+  [ -z "$BASELINE" ] || rows+=("$(row "$model" "defaults of BASELINE" "$model.baseline")")
   rows+=("$(row "$model" "defaults" "$model.now")")
   ratios+=("$model defaults: now / before $(ratio "$model.before" "$model.now")")
+  [ -z "$BASELINE" ] || ratios+=("$model defaults: now / BASELINE $(ratio "$model.baseline" "$model.now")")
+  mesh "$model.ungraded" "$path" --grade 0
+  rows+=("$(row "$model" "defaults --grade 0" "$model.ungraded")")
   mesh "$model.nobulk" "$path" --smooth 0
   rows+=("$(row "$model" "defaults --smooth 0 (no bulk stage)" "$model.nobulk")")
-  mesh "$model.graded" "$path" --grade 0.3
-  rows+=("$(row "$model" "defaults --grade 0.3" "$model.graded")")
-  ratios+=("$model --grade 0.3: / before $(ratio "$model.before" "$model.graded")")
   size=$(fixed_size "$model")
   if [ -n "$size" ]; then
     fixed=(--cell-size "$size" --facet-size "$size" --edge-size "$size"
       --facet-distance "$(awk -v s="$size" 'BEGIN { print s / 10 }')")
     mesh "$model.fixed_before" "$path" "${fixed[@]}" "${before[@]}"
     mesh "$model.fixed" "$path" "${fixed[@]}"
-    rows+=("$(row "$model" "size $size, before the bulk stage" "$model.fixed_before")")
+    rows+=("$(row "$model" "size $size, before the bulk work" "$model.fixed_before")")
     rows+=("$(row "$model" "size $size" "$model.fixed")")
     ratios+=("$model size $size: now / before $(ratio "$model.fixed_before" "$model.fixed")")
     if [ "$PAPER" = 1 ]; then

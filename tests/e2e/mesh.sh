@@ -1,6 +1,7 @@
 # geo-mesh end to end: output contents, standard input, byte-identical
 # sequential runs, the thin-layer rule (warning, --strict-sizes), the guards
-# (--max-vertices, --vertex-budget, --time-limit) writing nothing, unlabelled input.
+# (--max-vertices, --vertex-budget, --time-limit) writing nothing, unlabelled input,
+# the default grading and the bulk it gives.
 source "$(dirname "$0")/lib.sh"
 [ -e "$TESTDATA/layercake.gtc" ] || skip "testdata/layercake.gtc is absent"
 
@@ -21,6 +22,28 @@ expect_in err "tetrahedra"
 run 0 geo-mesh --threads 1 --cell-size 20 --input-format gtc < "$TESTDATA/layercake.gtc"
 cp out stdin.mesh
 expect_in stdin.mesh "Tetrahedra"
+# The bulk with default sizes: cells graded from the surface triangles (a
+# -v note per stratum), radius ratio p5 0.6 and median 0.85 in geo-quality's
+# gates, more tetrahedra than one size per stratum (--grade 0), which misses
+# the median. A cell size given is one size, the same bytes as with --grade 0.
+run 0 geo-mesh -v --threads 1 "$TESTDATA/lens.gtc" -o lens_graded.mesh
+expect_in err "graded from the surface triangles at 0.1"
+run 0 geo-quality lens_graded.mesh --require 'radius_ratio.p5>=0.6' --require 'radius_ratio.median>=0.85'
+run 0 geo-mesh -v --threads 1 --grade 0 "$TESTDATA/lens.gtc" -o lens_one_size.mesh
+expect_in err ", one size"
+run 1 geo-quality lens_one_size.mesh --require 'radius_ratio.median>=0.85'
+python3 - lens_graded.mesh lens_one_size.mesh <<'PY'
+import sys
+def tets(path):
+    lines = open(path).read().split("\n")
+    return int(lines[lines.index("Tetrahedra") + 1])
+graded, one_size = tets(sys.argv[1]), tets(sys.argv[2])
+assert graded > 2 * one_size, f"graded {graded} tetrahedra, one size {one_size}"
+PY
+run 0 geo-mesh --threads 1 --cell-size 7 "$TESTDATA/lens.gtc" -o lens_sized.mesh
+run 0 geo-mesh --threads 1 --cell-size 7 --grade 0 "$TESTDATA/lens.gtc" -o lens_sized_one.mesh
+cmp lens_sized.mesh lens_sized_one.mesh || fail "a given cell size was graded"
+
 # CGAL's exuder: off by default, run with --exude (its step count a -v note).
 run 0 geo-mesh -v --threads 1 --cell-size 20 "$TESTDATA/layercake.gtc" -o noexude.mesh
 expect_not_in err "geo-mesh: exude"

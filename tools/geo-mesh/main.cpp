@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> cell_sizes, facet_sizes, facet_distances;
   geotet::MeshOptions o;
   bool paper = false;
-  std::optional<double> edge_size, edge_min_size;
+  std::optional<double> edge_size, edge_min_size, grade;
   CLI::App& app = tool.app();
   app.add_option("-o,--output", output, "Output mesh (Medit .mesh; '-': standard output)")->default_val("-");
   // Repeatable, one value each time (so that INPUT is not taken for a size).
@@ -92,10 +92,10 @@ int main(int argc, char** argv) {
   app.add_option("--edge-min-size", edge_min_size, "Smallest protecting-ball radius on the curves (0: none)");
   app.add_option("--radius-edge", o.radius_edge, "Largest circumradius / shortest edge of a tetrahedron")
       ->default_val(o.radius_edge);
-  app.add_option("--grade", o.grade,
+  app.add_option("--grade", grade,
                  "Grow the cell size away from the surfaces at this rate, from the size of their triangles up to the "
-                 "stratum's (0: one size per stratum)")
-      ->default_val(o.grade);
+                 "stratum's (0: one size per stratum; default 0.1 where the cell size is a default, 0 where it is "
+                 "given)");
   app.add_option("--feature-angle", o.feature_angle, "Edges sharper than this (degrees) become protected curves")
       ->default_val(o.feature_angle);
   app.add_flag("--odt", o.odt.enabled, "Run CGAL's ODT smoother");
@@ -180,6 +180,7 @@ int main(int argc, char** argv) {
     if (!max_memory.empty()) o.max_memory = parse_memory(max_memory);
     o.edge_size = edge_size;
     o.edge_min_size = edge_min_size;
+    o.grade = grade;
     if (paper) o.odt.enabled = o.lloyd.enabled = o.perturb.enabled = o.exude.enabled = true;
     geotet::check_mesh_options(o);  // before any work: a usage error names the option
     // Opened before the work, so that an output that cannot be written is

@@ -56,8 +56,10 @@ struct ImproveOptions {
   // threads (bench/results/bulk-2026-12-20.md): radius ratio p5 / median on
   // RING A1 0.39 / 0.68 -> 0.48 / 0.71, on the faulted model 0.38 / 0.67 ->
   // 0.46 / 0.70, for -9 to +45 percent time per model in one run (noise about
-  // 30 percent); at size 250 on A1 0.66 / 0.85.
-  int smoothing_sweeps = 2;
+  // 30 percent); at size 250 on A1 0.66 / 0.85. Three since the moves may
+  // lower a star's worst radius ratio (improve.cpp, kBulkFloor): with the
+  // default grading, layercake's median 0.843 in two, 0.851 in three.
+  int smoothing_sweeps = 3;
   // Set from outside (a time limit): improve_mesh throws ImproveStopped
   // between two operations, the mesh half improved; may be null.
   const std::atomic<bool>* stop = nullptr;

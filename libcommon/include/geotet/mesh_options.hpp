@@ -59,11 +59,17 @@ struct MeshOptions {
   // CGAL's rules.
   bool cgal_ball_placement = false;
   // Grading inside strata: the cell size at a point grows from the size of
-  // the surface triangles near it (the circumradius of a regular tetrahedron
-  // on their edges) at this rate with the distance, up to the stratum's cell
-  // size; the surfaces are refined first, then the cells. 0: one size per
-  // stratum (the paper's method).
-  double grade = 0;
+  // the surface triangles near it (their mean edge as circumradius bound) at
+  // this rate with the distance, up to the stratum's cell size; the surfaces
+  // are refined first, then the cells. 0: one size per stratum (the paper's
+  // method). Not given: kDefaultGrade in the strata whose cell size is a
+  // default, none in those the user sized (--cell-size, the complex's SIZE),
+  // so that a size asked for is the size made. With one size per stratum
+  // three quarters of RING A1's default tetrahedra joined surface vertices
+  // to surface vertices, and the bulk's quality was lost there
+  // (bench/bench_bulk.sh).
+  std::optional<double> grade;
+  static constexpr double kDefaultGrade = 0.1;
 
   OptimiserSettings odt{false, 0, 50, 0};
   OptimiserSettings lloyd{false, 0, 50, 0};

@@ -29,6 +29,7 @@ struct StratumThickness {
 struct SizingPlan {
   double diagonal = 0;                   // of the bounding box
   std::vector<double> cell_size;         // by subdomain id (index 0 unused)
+  std::vector<double> grade;             // by subdomain id: the rate its cells grow at (0: one size)
   std::vector<double> patch_facet_size;  // by patch (patch_sources order)
   std::vector<double> patch_facet_distance;
   std::optional<double> edge_size;  // when given: every curve; else per curve from its patches

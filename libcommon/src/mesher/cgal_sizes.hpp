@@ -37,16 +37,20 @@ struct SizeTables {
 
 // With --grade: the cell size follows the surface mesh. The surfaces are
 // refined first (cells unbounded); then each surface triangle seeds a size
-// field (size_field.hpp) with the circumradius of a regular tetrahedron on
-// its mean edge, grown at `rate` away from it, and the cells are refined
-// within the smaller of that and their stratum's size. Today's surface
+// field (size_field.hpp) with its mean edge as the circumradius bound, grown
+// at `rate` away from it, and the cells are refined within the smaller of
+// that and their stratum's size. Today's surface
 // triangles, not the facet size asked for: on curved surfaces the facet
 // distance makes them smaller, and cells the stratum's size beside them are
 // where the bulk's quality was lost (RING A1 with default sizes: three
 // quarters of the tetrahedra had all four vertices on surfaces).
 struct Grading {
   double rate = 0;
+  std::vector<bool> graded;          // by subdomain index: the field applies there
   std::unique_ptr<SizeField> field;  // set between the two refinements
+  bool applies(int index) const {
+    return field && index >= 0 && static_cast<std::size_t>(index) < graded.size() && graded[index];
+  }
 };
 
 // Publishes the triangulation's counts for the progress ticker every 1024th
@@ -70,7 +74,7 @@ struct CellSize {
   double operator()(const K::Point_3& p, int, const Index& index) const {
     live->tick();
     const double size = SizeTables::lookup(t->cell, index, t->fallback);
-    return grading->field ? std::min(size, grading->field->at(Point{p.x(), p.y(), p.z()})) : size;
+    return grading->applies(index) ? std::min(size, grading->field->at(Point{p.x(), p.y(), p.z()})) : size;
   }
 };
 struct FacetSize {
@@ -147,7 +151,18 @@ inline SizeTables make_size_tables(const Domain& domain, const SizingPlan& plan,
 // The size field of the surface mesh in c3t3 (Grading, above).
 template <class C3t3>
 std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, double rate) {
-  constexpr double kRegularCircumradiusPerEdge = 0.6123724356957945;  // sqrt(6) / 4
+  // The circumradius bound per mean edge of the triangle. Measured with
+  // default sizes, two threads, at --grade 0.1: a regular tetrahedron's
+  // (sqrt(6) / 4 = 0.61) made the cells beside the surfaces finer than their
+  // triangles need; 1.0 gave RING A1 radius ratio p5 / median 0.62 / 0.85 in
+  // 154k tetrahedra, and uniform cells as small as the triangles 0.66 / 0.87
+  // in 194k; 1.2 gave 0.61 / 0.84 in 118k.
+  constexpr double kCircumradiusPerEdge = 1.0;
+  // The field's grid need not be finer than half the small seeds' sizes
+  // (their 5th percentile): on small models the largest grid cost more than
+  // the refinement.
+  constexpr double kSpacingPerSeedSize = 0.5;
+  constexpr double kSeedPercentile = 0.05;
   std::vector<SizeField::Seed> seeds;
   seeds.reserve(c3t3.number_of_facets_in_complex());
   Point lo{0, 0, 0}, hi{0, 0, 0};
@@ -161,9 +176,18 @@ std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, double rate) {
     const Point centre = (1.0 / 3) * (p[0] + p[1] + p[2]);
     if (seeds.empty()) lo = hi = centre;
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], centre[a]), hi[a] = std::max(hi[a], centre[a]);
-    seeds.push_back({centre, kRegularCircumradiusPerEdge * edge});
+    seeds.push_back({centre, kCircumradiusPerEdge * edge});
   }
-  return std::make_unique<SizeField>(seeds, lo, hi, rate);
+  double min_spacing = 0;
+  if (!seeds.empty()) {
+    std::vector<double> sizes;
+    sizes.reserve(seeds.size());
+    for (const SizeField::Seed& s : seeds) sizes.push_back(s.size);
+    const std::size_t k = static_cast<std::size_t>(kSeedPercentile * static_cast<double>(sizes.size() - 1));
+    std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(k), sizes.end());
+    min_spacing = kSpacingPerSeedSize * sizes[k];
+  }
+  return std::make_unique<SizeField>(seeds, lo, hi, rate, std::size_t{1} << 21, min_spacing);
 }
 
 }  // namespace geotet::detail

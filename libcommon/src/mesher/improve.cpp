@@ -48,9 +48,14 @@ constexpr double kBulkScale = 100;
 // sliver targets (checked only below it).
 constexpr double kShapeCheckedBelow = 0.5;
 // The bulk smoothing leaves a vertex whose tetrahedra all have a radius ratio
-// above this (measured on RING A1 at size 300: 2 sweeps 1.2 s instead of 2.0,
-// median 0.847 instead of 0.854).
-constexpr double kBulkSettled = 0.7;
+// above this, and lets a move lower its star's worst radius ratio down to
+// kBulkFloor when the star's mean rises (the sliver removal that follows
+// guards the angles). Requiring the worst never to fall held the median
+// back: on RING A1 at cell size 350, two threads, 0.7 and no fall allowed
+// gave a median of 0.826 in 2 sweeps; 0.9 and 0.3 give 0.850 in 3 sweeps,
+// p5 0.60 either way, for 0.3 s more.
+constexpr double kBulkSettled = 0.9;
+constexpr double kBulkFloor = 0.3;
 // Before each sweep, flips on the tetrahedra with a smaller radius ratio
 // (measured on RING A1 and the faulted model at 1/50 of the diagonal, two
 // sweeps: 0.5 gave p5 0.541 and 0.554, 0.7 0.548 and 0.577; 0.8 little more
@@ -610,10 +615,11 @@ class Improver {
 
   // One vertex: towards its ODT point (the whole step, then half, then a
   // quarter), within its freedom, kept when the star's mean radius ratio
-  // rises while its worst does not fall and no angle passes the sliver
-  // targets that had not. On a curved surface the step is judged in the
-  // tangent plane first and again once brought back onto the surface (one
-  // closest-point query per step that passes, the costly part).
+  // rises while its worst stays above kBulkFloor (or does not fall, if it
+  // was below) and no angle passes the sliver targets that had not. On a
+  // curved surface the step is judged in the tangent plane first and again
+  // once brought back onto the surface (one closest-point query per step
+  // that passes, the costly part).
   bool smooth_for_bulk(std::uint32_t v) {
     const Point start = points_[v];
     const StarBulk before = star_bulk(v, start);
@@ -625,8 +631,8 @@ class Improver {
     const double worst_shape = std::min(before.worst_shape, options_.target_angle);
     auto better = [&](const Point& p) {
       const StarBulk after = star_bulk(v, p);
-      return after.worst_ratio >= before.worst_ratio && after.ratio_sum > before.ratio_sum * (1 + 1e-6) &&
-             after.worst_shape >= worst_shape;
+      return after.worst_ratio >= std::min(before.worst_ratio, kBulkFloor) &&
+             after.ratio_sum > before.ratio_sum * (1 + 1e-6) && after.worst_shape >= worst_shape;
     };
     for (double fraction : {1.0, 0.5, 0.25}) {
       Point candidate = start + fraction * step;

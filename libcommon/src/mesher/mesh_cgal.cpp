@@ -307,8 +307,16 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
              std::to_string(result.cgal_patches) + " patches after feature detection, " +
              std::to_string(curves.size()) + " feature curves, " + std::to_string(corners.size()) + " corners");
 
+  // One rate for the field (the user's, or the default); the strata whose
+  // plan says 0 keep one size.
   Grading grading;
-  grading.rate = run.options.grade;
+  for (std::size_t id = 0; id < run.plan.grade.size(); ++id) {
+    grading.rate = std::max(grading.rate, run.plan.grade[id]);
+    if (run.plan.grade[id] > 0) {
+      if (grading.graded.size() <= id) grading.graded.resize(id + 1, false);
+      grading.graded[id] = true;
+    }
+  }
 
 #ifdef CGAL_LINKED_WITH_TBB
   // GEOTET_CGAL_TAG=parallel runs CGAL's parallel refinement on one thread

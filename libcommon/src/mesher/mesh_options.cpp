@@ -39,7 +39,8 @@ void check_mesh_options(const MeshOptions& options) {
   within("--radius-edge", options.radius_edge, 2, 1000,
          " (below 2 CGAL's refinement is not known to end; 2 is the default)");
   within("--feature-angle", options.feature_angle, 0, 180, " degrees");
-  within("--grade", options.grade, 0, 100, " (0: no grading; 0.3 grows the cells by 30 percent of the distance)");
+  if (options.grade)
+    within("--grade", *options.grade, 0, 100, " (0: no grading; 0.3 grows the cells by 30 percent of the distance)");
   if (!(options.improvement.target_angle > 0 && options.improvement.target_angle < 70))
     throw Error("--improve-angle", "must be between 0 and 70 degrees (a regular tetrahedron has 70.5), such as 12");
   if (!(options.improvement.max_angle > 70.6 && options.improvement.max_angle < 180))

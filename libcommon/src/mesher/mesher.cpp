@@ -250,7 +250,10 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       note("stratum " + std::to_string(id) + (s && !s->name.empty() ? " '" + s->name + "'" : "") + ": thickness " +
            format_fixed(t.thickness, 4) + " (min " + format_fixed(t.minimum, 4) + ", median " +
            format_fixed(t.median, 4) + ", " + std::to_string(t.samples) + " samples), cell size " +
-           format_fixed(plan.cell_size[id], 4));
+           format_fixed(plan.cell_size[id], 4) +
+           (id < plan.grade.size() && plan.grade[id] > 0
+                ? ", graded from the surface triangles at " + format_number(plan.grade[id])
+                : std::string(", one size")));
     }
     note("edge size " + (plan.edge_size ? format_fixed(*plan.edge_size, 4) : std::string("per curve")) +
          ", protecting-ball floor " + format_fixed(plan.edge_min_size, 5));

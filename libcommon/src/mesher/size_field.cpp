@@ -11,14 +11,16 @@ namespace geotet::detail {
 namespace {
 
 // The spacing that puts at most max_nodes nodes on the box (a flat box still
-// gets two nodes across), and the node counts.
-double grid_for(const Point& lo, const Point& hi, std::size_t max_nodes, std::array<std::size_t, 3>& n) {
+// gets two nodes across), at least min_spacing, and the node counts.
+double grid_for(const Point& lo, const Point& hi, std::size_t max_nodes, double min_spacing,
+                std::array<std::size_t, 3>& n) {
   const Point extent = hi - lo;
   double volume = 1;
   int dims = 0;
   for (int a = 0; a < 3; ++a)
     if (extent[a] > 0) volume *= extent[a], ++dims;
   double spacing = dims == 0 ? 1 : std::pow(volume / static_cast<double>(max_nodes), 1.0 / dims);
+  if (min_spacing > spacing) spacing = min_spacing;
   for (;;) {
     std::size_t total = 1;
     for (int a = 0; a < 3; ++a) {
@@ -32,15 +34,15 @@ double grid_for(const Point& lo, const Point& hi, std::size_t max_nodes, std::ar
 
 }  // namespace
 
-double SizeField::spacing_for(const Point& lo, const Point& hi, std::size_t max_nodes) {
+double SizeField::spacing_for(const Point& lo, const Point& hi, std::size_t max_nodes, double min_spacing) {
   std::array<std::size_t, 3> n{};
-  return grid_for(lo, hi, max_nodes, n);
+  return grid_for(lo, hi, max_nodes, min_spacing, n);
 }
 
 SizeField::SizeField(const std::vector<Seed>& seeds, const Point& lo, const Point& hi, double rate,
-                     std::size_t max_nodes)
+                     std::size_t max_nodes, double min_spacing)
     : lo_(lo) {
-  spacing_ = grid_for(lo, hi, max_nodes, n_);
+  spacing_ = grid_for(lo, hi, max_nodes, min_spacing, n_);
   constexpr float kNone = std::numeric_limits<float>::max();
   value_.assign(n_[0] * n_[1] * n_[2], kNone);
 

@@ -22,11 +22,13 @@ class SizeField {
     Point point;
     double size;
   };
-  // Seeds outside [lo, hi] count at their clamped position.
+  // Seeds outside [lo, hi] count at their clamped position. The grid is no
+  // finer than min_spacing (a field that changes by rate per unit length
+  // needs no node closer than a fraction of its smallest values).
   SizeField(const std::vector<Seed>& seeds, const Point& lo, const Point& hi, double rate,
-            std::size_t max_nodes = 1u << 21);
+            std::size_t max_nodes = 1u << 21, double min_spacing = 0);
   // The grid spacing the constructor would choose for this box.
-  static double spacing_for(const Point& lo, const Point& hi, std::size_t max_nodes = 1u << 21);
+  static double spacing_for(const Point& lo, const Point& hi, std::size_t max_nodes = 1u << 21, double min_spacing = 0);
   double at(const Point& p) const;
   double spacing() const { return spacing_; }
   std::array<std::size_t, 3> nodes() const { return {n_[0], n_[1], n_[2]}; }

@@ -307,6 +307,9 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
     plan.cell_size[id] = size;
     cell_from_user[id] = true;
   }
+  plan.grade.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int id = 1; id <= n; ++id)
+    plan.grade[id] = options.grade.value_or(cell_from_user[id] ? 0 : MeshOptions::kDefaultGrade);
 
   // Surface patches: facet size and distance; then the thickness rule.
   check_surface_keys(complex, options.surface_facet_sizes, "--facet-size");
