@@ -150,7 +150,7 @@ inline SizeTables make_size_tables(const Domain& domain, const SizingPlan& plan,
 
 // The size field of the surface mesh in c3t3 (Grading, above).
 template <class C3t3>
-std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, double rate) {
+std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, const SizeTables& sizes, double rate) {
   // The circumradius bound per mean edge of the triangle. Measured with
   // default sizes, two threads, at --grade 0.1: a regular tetrahedron's
   // (sqrt(6) / 4 = 0.61) made the cells beside the surfaces finer than their
@@ -163,6 +163,14 @@ std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, double rate) {
   // the refinement.
   constexpr double kSpacingPerSeedSize = 0.5;
   constexpr double kSeedPercentile = 0.05;
+  // A seed is at least this share of its patch's facet size: the triangles
+  // that hard places make tiny (curves 0.07 apart on RING A5) grow a ball of
+  // tiny cells around them. Measured with default sizes, two threads: RING
+  // A5 without a floor 695k tetrahedra at radius ratio p5 / median 0.61 /
+  // 0.86 (one size per stratum: 68k), 0.1 310k at 0.57 / 0.85, 0.25 171k at
+  // 0.49 / 0.82; RING A1 155k at 0.62 / 0.85, 147k at 0.62 / 0.85, 116k at
+  // 0.62 / 0.847.
+  constexpr double kSeedFloorPerFacetSize = 0.1;
   std::vector<SizeField::Seed> seeds;
   seeds.reserve(c3t3.number_of_facets_in_complex());
   Point lo{0, 0, 0}, hi{0, 0, 0};
@@ -176,7 +184,9 @@ std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, double rate) {
     const Point centre = (1.0 / 3) * (p[0] + p[1] + p[2]);
     if (seeds.empty()) lo = hi = centre;
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], centre[a]), hi[a] = std::max(hi[a], centre[a]);
-    seeds.push_back({centre, kCircumradiusPerEdge * edge});
+    const int patch = static_cast<int>(f->first->surface_patch_index(f->second));
+    const double floor = kSeedFloorPerFacetSize * SizeTables::lookup(sizes.facet_size, patch, 0.0);
+    seeds.push_back({centre, std::max(kCircumradiusPerEdge * edge, floor)});
   }
   double min_spacing = 0;
   if (!seeds.empty()) {

@@ -59,7 +59,11 @@ constexpr double kBulkFloor = 0.3;
 // Before each sweep, flips on the tetrahedra with a smaller radius ratio
 // (measured on RING A1 and the faulted model at 1/50 of the diagonal, two
 // sweeps: 0.5 gave p5 0.541 and 0.554, 0.7 0.548 and 0.577; 0.8 little more
-// for a third more time).
+// for a third more time). 0.7 raised RING A1's median with the default
+// grading from 0.851 to 0.855 for half a second more, but broke the mesh's
+// invariance under a shift to UTM coordinates (MesherLargeCoordinates): the
+// improvement runs on the shifted-back coordinates, whose rounding then
+// decided a flip.
 constexpr double kBulkFlipBelow = 0.6;
 // Edge splits add vertices: at most this share of the mesh's vertices (and at
 // least kMinSplits), a guard against a region that keeps asking for more

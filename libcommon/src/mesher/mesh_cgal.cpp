@@ -181,7 +181,7 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
         typename Criteria::Edge_criteria(EdgeSize{&sizes}),
         typename Criteria::Facet_criteria(options.facet_angle, FacetSize{&sizes, &sampler}, FacetDistance{&sizes}),
         typename Criteria::Cell_criteria(0, 0.0)));
-    grading.field = surface_size_field(c3t3, grading.rate);
+    grading.field = surface_size_field(c3t3, sizes, grading.rate);
   }
   refine(criteria);
   refinement_ticker.reset();  // before the phase's last line
