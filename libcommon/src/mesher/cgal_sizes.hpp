@@ -39,11 +39,11 @@ struct SizeTables {
 // refined first (cells unbounded); then each surface triangle seeds a size
 // field (size_field.hpp) with its mean edge as the circumradius bound, grown
 // at `rate` away from it, and the cells are refined within the smaller of
-// that and their stratum's size. Today's surface
-// triangles, not the facet size asked for: on curved surfaces the facet
-// distance makes them smaller, and cells the stratum's size beside them are
-// where the bulk's quality was lost (RING A1 with default sizes: three
-// quarters of the tetrahedra had all four vertices on surfaces).
+// that and their stratum's size. Today's surface triangles, not the facet
+// size asked for: on curved surfaces the facet distance makes them smaller,
+// and cells the stratum's size beside them are where the bulk's quality was
+// lost (RING A1 with default sizes: three quarters of the tetrahedra had all
+// four vertices on surfaces).
 struct Grading {
   double rate = 0;
   std::vector<bool> graded;          // by subdomain index: the field applies there
@@ -190,12 +190,12 @@ std::unique_ptr<SizeField> surface_size_field(const C3t3& c3t3, const SizeTables
   }
   double min_spacing = 0;
   if (!seeds.empty()) {
-    std::vector<double> sizes;
-    sizes.reserve(seeds.size());
-    for (const SizeField::Seed& s : seeds) sizes.push_back(s.size);
-    const std::size_t k = static_cast<std::size_t>(kSeedPercentile * static_cast<double>(sizes.size() - 1));
-    std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(k), sizes.end());
-    min_spacing = kSpacingPerSeedSize * sizes[k];
+    std::vector<double> seed_sizes;
+    seed_sizes.reserve(seeds.size());
+    for (const SizeField::Seed& s : seeds) seed_sizes.push_back(s.size);
+    const std::size_t k = static_cast<std::size_t>(kSeedPercentile * static_cast<double>(seed_sizes.size() - 1));
+    std::nth_element(seed_sizes.begin(), seed_sizes.begin() + static_cast<std::ptrdiff_t>(k), seed_sizes.end());
+    min_spacing = kSpacingPerSeedSize * seed_sizes[k];
   }
   return std::make_unique<SizeField>(seeds, lo, hi, rate, std::size_t{1} << 21, min_spacing);
 }

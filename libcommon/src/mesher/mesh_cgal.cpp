@@ -310,12 +310,10 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   // One rate for the field (the user's, or the default); the strata whose
   // plan says 0 keep one size.
   Grading grading;
+  grading.graded.assign(run.plan.grade.size(), false);
   for (std::size_t id = 0; id < run.plan.grade.size(); ++id) {
     grading.rate = std::max(grading.rate, run.plan.grade[id]);
-    if (run.plan.grade[id] > 0) {
-      if (grading.graded.size() <= id) grading.graded.resize(id + 1, false);
-      grading.graded[id] = true;
-    }
+    grading.graded[id] = run.plan.grade[id] > 0;
   }
 
 #ifdef CGAL_LINKED_WITH_TBB
