@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <iterator>
 #include <string>
@@ -132,6 +133,65 @@ TEST(CgalAdapter, SequentialRefinementAsConfigured) {
   CGAL::refine_mesh_3(c3t3, *built.domain, criteria, P::no_exude(), P::no_perturb(), P::no_reset_c3t3());
   EXPECT_GT(c3t3.number_of_cells_in_complex(), 100u);
   EXPECT_EQ(c3t3.number_of_far_points(), 0u) << "a far sphere is configured (cgal_adapter.hpp, entry 9)";
+}
+
+// cgal_adapter.hpp, entry 5: the voxel grid numbers the triangles in the
+// order of the tree's traversal, so the triangle it gives for a segment (the
+// first of the segment's voxels' triangles that the segment crosses) is the
+// tree's any_intersected_primitive: the same point and patch with the grid
+// as without, on segments that cross two triangles or more (where the order
+// decides) and segments along the box's walls.
+TEST(CgalAdapter, GridOrderIsTheTreesTraversal) {
+  for (const char* name : {"hardcorner", "faulted"}) {
+    const SurfaceComplex complex = read_models({std::string(GEOTET_SOURCE_DIR) + "/testdata/" + name + ".gtc"});
+    CGAL::get_default_random() = CGAL::Random(0);
+    CGAL::Random random(0);
+    BuiltDomain built =
+        build_domain(complex, patch_sources(complex), round_offset(complex), MeshOptions{}.feature_angle, &random);
+    Domain& domain = *built.domain;
+    const auto ids = cgal_adapter::primitives_in_traversal_order<CgalDomain, Polyhedron>(domain);
+    ASSERT_EQ(ids.size(), domain.aabb_tree().size()) << name;
+    const auto box = cgal_adapter::bounding_box<CgalDomain>(domain);
+    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                      CGAL::square(box.zmax() - box.zmin()));
+    CGAL::Random draw(3);
+    std::vector<K::Segment_3> segments;
+    for (int i = 0; i < 20000; ++i) {
+      const K::Triangle_3 t = cgal_adapter::triangle_of<CgalDomain, Polyhedron>(ids[draw.get_int(0, int(ids.size()))]);
+      const double u = draw.get_double(), v = draw.get_double() * (1 - u);
+      const K::Point_3 on = t[0] + u * (t[1] - t[0]) + v * (t[2] - t[0]);
+      const double reach = diagonal * (i % 10 == 0 ? 0.2 : 0.01);
+      const auto offset = [&] {
+        return K::Vector_3(draw.get_double(-reach, reach), draw.get_double(-reach, reach),
+                           draw.get_double(-reach, reach));
+      };
+      const K::Point_3 a = on + offset();
+      // Every fifth segment runs in the plane of a wall through its point.
+      K::Point_3 b = a + offset();
+      if (i % 5 == 1) b = K::Point_3(b.x(), b.y(), a.z());
+      segments.emplace_back(a, b);
+    }
+    std::vector<Domain::Intersection> without;
+    for (const auto& s : segments) without.push_back(domain.construct_intersection_object()(s));
+    domain.install_locator(domain.build_locator(voxel_budget(complex)));
+    std::size_t crossed = 0, crossed_twice = 0;
+    std::vector<cgal_adapter::PrimitiveId<CgalDomain, Polyhedron>> all;
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      const Domain::Intersection with = domain.construct_intersection_object()(segments[i]);
+      ASSERT_EQ(std::get<2>(with), std::get<2>(without[i])) << name << ", segment " << i;
+      if (std::get<2>(with) == 0) continue;
+      ++crossed;
+      ASSERT_EQ(std::get<0>(with), std::get<0>(without[i])) << name << ", segment " << i;
+      ASSERT_EQ(std::get<1>(with), std::get<1>(without[i])) << name << ", segment " << i;
+      all.clear();
+      domain.aabb_tree().all_intersected_primitives(segments[i], std::back_inserter(all));
+      crossed_twice += all.size() > 1;
+    }
+    std::cout << "[ grid     ] " << name << ": " << crossed << " of " << segments.size() << " segments cross, "
+              << crossed_twice << " of them two triangles or more\n";
+    EXPECT_GT(crossed, segments.size() / 4) << name;
+    EXPECT_GT(crossed_twice, 500u) << name;
+  }
 }
 
 TEST(CgalAdapter, BallRulesAreCgals) {

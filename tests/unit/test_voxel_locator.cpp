@@ -1,7 +1,9 @@
 // The voxel grid that answers the mesher's subdomain and intersection queries
 // away from the surfaces: every answer it gives must be the domain's own.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -120,12 +122,70 @@ TEST(VoxelLocator, ABoxIsClearOnlyWhenNoSurfaceCrossesIt) {
   EXPECT_FALSE(grid.box_is_clear(Point{1, 1, 1}, Point{1, 1, 7}));
 }
 
+// Every triangle a segment meets (CGAL's exact predicate) is among the
+// segment's candidates, for segments short and long, in and out of the grid,
+// through the triangles' corners and edges, and along the walls.
+TEST(VoxelLocator, ASegmentsCandidatesHoldEveryTriangleItMeets) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const Model model;
+  const detail::VoxelLocator grid(model.triangles, model.lo, model.hi, 50000, Model::truth);
+  std::vector<K::Triangle_3> exact;
+  const auto cgal = [](const Point& p) { return K::Point_3(p[0], p[1], p[2]); };
+  for (const auto& t : model.triangles) exact.emplace_back(cgal(t[0]), cgal(t[1]), cgal(t[2]));
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> x(-1, 11), y(-1, 9), z(-1, 7), d(-1.5, 1.5), unit(0, 1);
+  std::vector<std::uint32_t> candidates;
+  std::size_t asked = 0, answered = 0, met = 0, listed = 0;
+  const auto check = [&](const Point& a, const Point& b) {
+    ++asked;
+    if (!grid.candidates(a, b, candidates)) return;
+    ++answered;
+    listed += candidates.size();
+    ASSERT_TRUE(std::is_sorted(candidates.begin(), candidates.end()));
+    ASSERT_EQ(std::adjacent_find(candidates.begin(), candidates.end()), candidates.end());
+    const K::Segment_3 s(cgal(a), cgal(b));
+    for (std::uint32_t t = 0; t < exact.size(); ++t)
+      if (CGAL::do_intersect(s, exact[t])) {
+        ++met;
+        ASSERT_TRUE(std::binary_search(candidates.begin(), candidates.end(), t))
+            << "triangle " << t << " met by (" << a[0] << ", " << a[1] << ", " << a[2] << ") - (" << b[0] << ", "
+            << b[1] << ", " << b[2] << ")";
+      }
+  };
+  for (int i = 0; i < 20000; ++i) {
+    const Point a{x(random), y(random), z(random)};
+    check(a, Point{a[0] + d(random), a[1] + d(random), a[2] + d(random)});
+  }
+  // From a corner or an edge point of a triangle, and within a wall's plane.
+  for (int i = 0; i < 5000; ++i) {
+    const auto& t = model.triangles[random() % model.triangles.size()];
+    const double u = unit(random);
+    const Point on_edge = t[0] + u * (t[1] - t[0]);
+    const Point a = i % 2 ? t[random() % 3] : on_edge;
+    check(a, Point{a[0] + d(random), a[1] + d(random), a[2] + d(random)});
+    check(Point{x(random), y(random), 0}, Point{x(random), y(random), 0});
+  }
+  // Across the whole model, and outside it.
+  check(Point{-3, -3, -3}, Point{13, 11, 9});
+  check(Point{-3, 4, 3}, Point{13, 4.5, 3.5});
+  check(Point{20, 20, 20}, Point{21, 22, 23});
+  EXPECT_GT(met, 1000u);
+  EXPECT_GT(answered, asked * 9 / 10);
+  // Few candidates for segments about a voxel or two long.
+  EXPECT_LT(static_cast<double>(listed) / static_cast<double>(answered), 12.0);
+  // A segment far longer than the grid's limit goes to the domain.
+  const detail::VoxelLocator fine(model.triangles, model.lo, model.hi, 8000000, Model::truth);
+  EXPECT_FALSE(fine.candidates(Point{0, 0, 0}, Point{10, 8, 6}, candidates));
+}
+
 TEST(VoxelLocator, NoGridForAnEmptyBudgetOrAFlatBox) {
   const Model model;
   const detail::VoxelLocator none(model.triangles, model.lo, model.hi, 0, Model::truth);
   EXPECT_EQ(none.voxels(), 0u);
   EXPECT_EQ(none.subdomain(1, 1, 1), detail::VoxelLocator::kUnknown);
   EXPECT_FALSE(none.box_is_clear(Point{1, 1, 1}, Point{1.1, 1.1, 1.1}));
+  std::vector<std::uint32_t> candidates;
+  EXPECT_FALSE(none.candidates(Point{1, 1, 1}, Point{1.1, 1.1, 1.1}, candidates));
   const detail::VoxelLocator flat(model.triangles, Point{0, 0, 0}, Point{0, 0, 0}, 1000, Model::truth);
   EXPECT_EQ(flat.subdomain(0, 0, 0), detail::VoxelLocator::kUnknown);
 }

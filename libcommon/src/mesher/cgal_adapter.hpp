@@ -39,10 +39,13 @@
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/perturb_mesh_3.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <optional>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace geotet::detail::cgal_adapter {
 
@@ -117,11 +120,18 @@ void reset_sliver_cache(C3t3& c3t3, const Domain& domain) {
 
 // 5. Public but undocumented members of the polyhedral domain, for the
 // faster queries of our Domain (cgal_domain.hpp): its input polyhedra after
-// detect_features, the bounding tree's box, and the triangle and patch of
-// the first primitive a segment crosses (aabb_tree, Primitive_type's datum,
-// make_surface_index). In 5.6 these are unchanged; a later CGAL may make
-// them private, and the Domain then asks CGAL's own functors (slower, the
-// same mesh).
+// detect_features, the bounding tree's box, the patch of a face
+// (make_surface_index of an AABB primitive id), and the triangle and patch of
+// the first primitive a segment crosses (aabb_tree, Primitive_type's datum).
+// And the order of that first: the tree's traversal (AABB_tree::traversal,
+// public, documented as internal) is depth first, left child first, and
+// any_intersected_primitive returns the first primitive it meets that the
+// segment crosses, so the crossed primitive first in the order in which a
+// traversal that enters every node meets them. The voxel grid numbers the
+// triangles in that order, so its answer is the tree's
+// (CgalAdapter.GridOrderIsTheTreesTraversal). In 5.6 these are unchanged; a
+// later CGAL may make them private, and the Domain then asks CGAL's own
+// functors (slower, the same mesh).
 template <class CgalDomain>
 const auto& input_polyhedra(const CgalDomain& domain) {
   return domain.polyhedra();
@@ -130,13 +140,40 @@ template <class CgalDomain>
 auto bounding_box(const CgalDomain& domain) {
   return domain.bounding_aabb_tree_ptr()->bbox();
 }
+template <class CgalDomain, class Polyhedron>
+typename CgalDomain::Index patch_of_face(const CgalDomain& domain, const Polyhedron& poly,
+                                         typename Polyhedron::Face_index face) {
+  return domain.index_from_surface_patch_index(domain.make_surface_index(std::make_pair(face, &poly)));
+}
+template <class CgalDomain, class Polyhedron>
+using PrimitiveId = typename CgalDomain::template Primitive_type<Polyhedron>::type::Id;
+template <class CgalDomain, class Polyhedron>
+typename CgalDomain::R::Triangle_3 triangle_of(const PrimitiveId<CgalDomain, Polyhedron>& id) {
+  return CgalDomain::template Primitive_type<Polyhedron>::datum(id);
+}
 template <class CgalDomain, class Polyhedron, class Segment>
 std::optional<std::pair<typename CgalDomain::R::Triangle_3, typename CgalDomain::Index>> first_crossed_triangle(
     const CgalDomain& domain, const Segment& s) {
   const auto id = domain.aabb_tree().any_intersected_primitive(s);
   if (!id) return std::nullopt;
-  using Primitive = typename CgalDomain::template Primitive_type<Polyhedron>;
-  return std::make_pair(Primitive::datum(*id), domain.index_from_surface_patch_index(domain.make_surface_index(*id)));
+  return std::make_pair(triangle_of<CgalDomain, Polyhedron>(*id), patch_of_face(domain, *id->second, id->first));
+}
+// Every primitive of the domain's tree, in its traversal's order.
+template <class Tree>
+struct EnterEveryNode {
+  std::vector<typename Tree::Primitive_id> ids;
+  bool go_further() const { return true; }
+  void intersection(const int&, const typename Tree::Primitive& p) { ids.push_back(p.id()); }
+  template <class Node>
+  bool do_intersect(const int&, const Node&) const {
+    return true;
+  }
+};
+template <class CgalDomain, class Polyhedron>
+std::vector<PrimitiveId<CgalDomain, Polyhedron>> primitives_in_traversal_order(const CgalDomain& domain) {
+  EnterEveryNode<std::decay_t<decltype(domain.aabb_tree())>> visitor;
+  domain.aabb_tree().traversal(0, visitor);
+  return visitor.ids;
 }
 
 // 6. The parallel triangulation's vertex count without a lock, for the

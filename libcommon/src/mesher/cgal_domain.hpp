@@ -12,7 +12,9 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <optional>
@@ -33,15 +35,15 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Polyhedron = CGAL::Surface_mesh<K::Point_3>;
 using CgalDomain = CGAL::Polyhedral_complex_mesh_domain_3<K, Polyhedron>;
 
-// CGAL's domain, with its queries answered from a voxel grid away from the
-// surfaces (voxel_locator.hpp) and from CGAL's AABB trees near them: the
-// subdomain of a point (a ray shot through all the triangles, for every new
-// cell of the refinement) and the intersection of a facet's dual with the
-// surfaces. The mesher's templates call the *_object() functions on this
-// type, so these hide the base's. The answers are CGAL's own: the mesh is
-// the same, byte for byte (one thread); measured (bench/results/*-e986ff9.md):
-// the refinement of RING A1 in 0.33 times the time, A2 0.45, the faulted
-// testdata model 0.76.
+// CGAL's domain, with its queries answered from a voxel grid (voxel_locator.hpp)
+// where it can and from CGAL's AABB trees elsewhere: the subdomain of a point
+// (a ray shot through all the triangles, for every new cell of the
+// refinement) and the intersection of a facet's dual with the surfaces. The
+// mesher's templates call the *_object() functions on this type, so these
+// hide the base's. The answers are CGAL's own: the mesh is the same, byte
+// for byte, with any grid or none (one thread). Measured
+// (bench/results/*-e986ff9.md): the subdomain queries took the refinement of
+// RING A1 to 0.33 times the time, A2 0.45, the faulted testdata model 0.76.
 class Domain : public CgalDomain {
  public:
   using CgalDomain::CgalDomain;
@@ -50,7 +52,7 @@ class Domain : public CgalDomain {
     const Domain& domain;
     Subdomain operator()(const Point_3& p) const {
       if (domain.locator_) {
-        const int s = domain.locator_->subdomain(p.x(), p.y(), p.z());
+        const int s = domain.locator_->voxels.subdomain(p.x(), p.y(), p.z());
         if (s != VoxelLocator::kUnknown) return s == 0 ? Subdomain() : Subdomain(s);
       }
       return domain.CgalDomain::is_in_domain_object()(p);
@@ -93,49 +95,75 @@ class Domain : public CgalDomain {
     return {*this, CgalDomain::do_intersect_surface_object()};
   }
 
+  // The voxel grid (voxel_locator.hpp) and, in its numbering, the input
+  // triangles with their patches: the order of CGAL's tree's traversal.
+  struct Locator {
+    VoxelLocator voxels;
+    std::vector<K::Triangle_3> triangles;
+    std::vector<Index> patches;
+  };
+
   // After detect_features (which renumbers the patches the rays find). Reads
   // the domain only: it may run while CGAL protects the curves, whose queries
   // go to CGAL's trees until install_locator (CGAL builds its trees lazily,
   // under a lock).
-  std::unique_ptr<const VoxelLocator> build_locator(std::size_t max_voxels) const {
-    std::vector<std::array<geotet::Point, 3>> triangles;
-    for (const Polyhedron& poly : cgal_adapter::input_polyhedra<CgalDomain>(*this))
-      for (auto f : faces(poly)) {
-        std::array<geotet::Point, 3> t;
-        int i = 0;
-        for (auto v : vertices_around_face(halfedge(f, poly), poly)) {
-          const K::Point_3& p = poly.point(v);
-          if (i < 3) t[i] = geotet::Point{p.x(), p.y(), p.z()};
-          ++i;
-        }
-        if (i == 3) triangles.push_back(t);
-      }
+  std::unique_ptr<const Locator> build_locator(std::size_t max_voxels) const {
+    std::vector<std::array<geotet::Point, 3>> corners;
+    std::vector<K::Triangle_3> triangles;
+    std::vector<Index> patches;
+    for (const auto& id : cgal_adapter::primitives_in_traversal_order<CgalDomain, Polyhedron>(*this)) {
+      const K::Triangle_3 t = cgal_adapter::triangle_of<CgalDomain, Polyhedron>(id);
+      std::array<geotet::Point, 3> c;
+      for (int i = 0; i < 3; ++i) c[i] = geotet::Point{t[i].x(), t[i].y(), t[i].z()};
+      corners.push_back(c);
+      triangles.push_back(t);
+      patches.push_back(cgal_adapter::patch_of_face(*this, *id.second, id.first));
+    }
     const auto box = cgal_adapter::bounding_box<CgalDomain>(*this);
     const auto classify = [this](const geotet::Point& p) {
       const Subdomain s = CgalDomain::is_in_domain_object()(K::Point_3(p[0], p[1], p[2]));
       return s ? static_cast<int>(*s) : 0;
     };
-    return std::make_unique<VoxelLocator>(triangles, geotet::Point{box.xmin(), box.ymin(), box.zmin()},
-                                          geotet::Point{box.xmax(), box.ymax(), box.zmax()}, max_voxels, classify);
+    return std::make_unique<const Locator>(
+        Locator{VoxelLocator(corners, geotet::Point{box.xmin(), box.ymin(), box.zmin()},
+                             geotet::Point{box.xmax(), box.ymax(), box.zmax()}, max_voxels, classify),
+                std::move(triangles), std::move(patches)});
   }
-  void install_locator(std::unique_ptr<const VoxelLocator> locator) { locator_ = std::move(locator); }
+  void install_locator(std::unique_ptr<const Locator> locator) { locator_ = std::move(locator); }
 
  private:
   bool segment_is_clear(const Segment_3& s) const {
     const auto& a = s.source();
     const auto& b = s.target();
-    return locator_ && locator_->box_is_clear(geotet::Point{a.x(), a.y(), a.z()}, geotet::Point{b.x(), b.y(), b.z()});
+    return locator_ &&
+           locator_->voxels.box_is_clear(geotet::Point{a.x(), a.y(), a.z()}, geotet::Point{b.x(), b.y(), b.z()});
+  }
+  // The triangle CGAL's tree would give for the first one a segment crosses
+  // (the first in its traversal's order): from the few triangles of the
+  // segment's voxels, in that order, with the tree's exact test (Epick's), or
+  // from the tree where the segment is long. On RING A2 with one thread,
+  // CGAL's traversal for it was a third of the run.
+  std::optional<std::pair<K::Triangle_3, Index>> crossed_triangle(const Segment_3& s) const {
+    thread_local std::vector<std::uint32_t> candidates;
+    const auto& a = s.source();
+    const auto& b = s.target();
+    if (locator_ && locator_->voxels.candidates(geotet::Point{a.x(), a.y(), a.z()}, geotet::Point{b.x(), b.y(), b.z()},
+                                                candidates)) {
+      for (std::uint32_t t : candidates)
+        if (CGAL::do_intersect(s, locator_->triangles[t]))
+          return std::make_pair(locator_->triangles[t], locator_->patches[t]);
+      return std::nullopt;
+    }
+    return cgal_adapter::first_crossed_triangle<CgalDomain, Polyhedron>(*this, s);
   }
   // The point where a segment meets a surface: the same triangle as CGAL's
-  // (the tree's traversal stops at the first triangle the exact predicate
-  // says the segment meets, in both), the point on it in doubles
-  // (segment_plane_point). CGAL's robust construction computes it in
+  // (crossed_triangle), the point on it in doubles (segment_plane_point). CGAL's robust construction computes it in
   // intervals and falls back to exact rationals (GMP) where a coordinate of
   // the result is near zero, which is every point on a model side at x, y or
   // z = 0: measured on the faulted testdata model with two threads, GMP took
   // a tenth of the run. Where the doubles cannot be trusted, CGAL's.
   Intersection segment_intersection(const Segment_3& s, const CgalDomain::Construct_intersection& cgal) const {
-    const auto crossed = cgal_adapter::first_crossed_triangle<CgalDomain, Polyhedron>(*this, s);
+    const auto crossed = crossed_triangle(s);
     if (!crossed) return Intersection();
     const K::Triangle_3& t = crossed->first;
     const auto ours = [](const K::Point_3& p) { return geotet::Point{p.x(), p.y(), p.z()}; };
@@ -145,7 +173,7 @@ class Domain : public CgalDomain {
     return Intersection(K::Point_3((*p)[0], (*p)[1], (*p)[2]), crossed->second, 2);
   }
 
-  std::unique_ptr<const VoxelLocator> locator_;
+  std::unique_ptr<const Locator> locator_;
 };
 using Index = Domain::Index;
 // With int subdomain, patch, curve and corner indices, CGAL's Index is a plain

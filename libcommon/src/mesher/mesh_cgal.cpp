@@ -267,7 +267,7 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   // The voxel locator: with several threads, built on a thread of its own
   // while CGAL protects the curves (which runs on one), installed before the
   // first query that uses it.
-  using TimedLocator = std::pair<std::unique_ptr<const VoxelLocator>, double>;
+  using TimedLocator = std::pair<std::unique_ptr<const Domain::Locator>, double>;
   const auto build_locator = [&domain, voxels = voxel_budget(run.complex)]() -> TimedLocator {
     const auto t0 = Clock::now();
     auto locator = voxels > 0 ? domain.build_locator(voxels) : nullptr;
@@ -283,9 +283,9 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
     if (locator_being_built.valid()) locator_built = locator_being_built.get();
     const auto& [locator, seconds] = locator_built;
     if (run.note && locator)
-      run.note("voxel locator: " + std::to_string(locator->voxels()) + " voxels, " +
-               std::to_string(locator->clear_voxels()) + " clear of every surface, " +
-               std::to_string(locator->pieces()) + " pieces, " + format_number(seconds) + " s");
+      run.note("voxel locator: " + std::to_string(locator->voxels.voxels()) + " voxels, " +
+               std::to_string(locator->voxels.clear_voxels()) + " clear of every surface, " +
+               std::to_string(locator->voxels.pieces()) + " pieces, " + format_number(seconds) + " s");
     domain.install_locator(std::move(locator_built.first));
   };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "geotet/geometry.hpp"
 
@@ -29,12 +30,16 @@ VoxelLocator::VoxelLocator(const std::vector<std::array<Point, 3>>& triangles, c
   // Grown by far more than the rounding of a point's voxel index, so that a
   // point assigned to a clear voxel is inside a box that meets no triangle.
   const double grow = 1e-6 * step_;
-  // Each triangle marks the voxels of its bounding box that its plane meets
-  // (a few more than the triangle meets: marking too many is safe; on RING A2
+  // Triangle ti marks the voxels that its plane meets over its footprint (a
+  // few more than the triangle meets: marking too many is safe; on RING A2
   // the exact triangle-box test cleared 0.04 percent more voxels and took
-  // three times as long): per column along the axis nearest the normal, the
-  // voxels between the plane's lowest and highest points over the column.
-  for (const auto& t : triangles) {
+  // three times as long): per column along the axis nearest the normal whose
+  // rectangle meets the triangle's projection, the voxels between the plane's
+  // lowest and highest points over the column. Without the footprint test
+  // (the whole bounding box's columns) a voxel near A2's surfaces listed 19
+  // triangles. visit(v) once for each voxel v it marks.
+  const auto mark = [&](std::uint32_t ti, auto&& visit) {
+    const auto& t = triangles[ti];
     std::array<int, 3> first{}, last{};
     for (int k = 0; k < 3; ++k) {
       const double a = std::min({t[0][k], t[1][k], t[2][k]}), b = std::max({t[0][k], t[1][k], t[2][k]});
@@ -50,19 +55,36 @@ VoxelLocator::VoxelLocator(const std::vector<std::array<Point, 3>>& triangles, c
       // Degenerate (geo-validate reports it): all of its box, to be safe.
       for (int k = first[2]; k <= last[2]; ++k)
         for (int j = first[1]; j <= last[1]; ++j)
-          for (int i = first[0]; i <= last[0]; ++i) work[index(i, j, k)] = kUnknown;
-      continue;
+          for (int i = first[0]; i <= last[0]; ++i) visit(index(i, j, k));
+      return;
     }
     // On the plane, x_d = (offset - n_u x_u - n_w x_w) / n_d.
     const double offset = dot(normal, t[0]);
     const double su = -normal[u] / normal[d], sw = -normal[w] / normal[d], s0 = offset / normal[d];
     // Rounding of the plane's heights: relative to the coordinates, far below `grow`.
     const double slack = grow + 1e-12 * (std::abs(s0) + step_);
+    // The projection's edges as lines e.x = c, the triangle on the side of
+    // e.x >= c (e points inwards).
+    std::array<std::array<double, 3>, 3> edges{};  // e_u, e_w, c
+    const double turn = normal[d] > 0 ? 1 : -1;    // the projection's orientation
+    for (int e = 0; e < 3; ++e) {
+      const Point &p = t[e], &q = t[(e + 1) % 3];
+      const double eu = -(q[w] - p[w]) * turn, ew = (q[u] - p[u]) * turn;
+      edges[e] = {eu, ew, eu * p[u] + ew * p[w]};
+    }
+    const auto column_meets_triangle = [&](double u0, double u1, double w0, double w1) {
+      for (const auto& [eu, ew, c] : edges) {
+        const double reach = eu * (eu > 0 ? u1 : u0) + ew * (ew > 0 ? w1 : w0);
+        if (reach < c - 1e-12 * (std::abs(c) + (std::abs(eu) + std::abs(ew)) * step_)) return false;
+      }
+      return true;
+    };
     std::array<int, 3> cell{};
     for (int iu = first[u]; iu <= last[u]; ++iu)
       for (int iw = first[w]; iw <= last[w]; ++iw) {
         const double u0 = lo[u] + iu * step_ - grow, u1 = lo[u] + (iu + 1) * step_ + grow;
         const double w0 = lo[w] + iw * step_ - grow, w1 = lo[w] + (iw + 1) * step_ + grow;
+        if (!column_meets_triangle(u0, u1, w0, w1)) continue;
         const double hu0 = su * u0, hu1 = su * u1, hw0 = sw * w0, hw1 = sw * w1;
         const double bottom = s0 + std::min(hu0, hu1) + std::min(hw0, hw1) - slack;
         const double top = s0 + std::max(hu0, hu1) + std::max(hw0, hw1) + slack;
@@ -71,10 +93,27 @@ VoxelLocator::VoxelLocator(const std::vector<std::array<Point, 3>>& triangles, c
         cell[u] = iu, cell[w] = iw;
         for (int k = k0; k <= k1; ++k) {
           cell[d] = k;
-          work[index(cell[0], cell[1], cell[2])] = kUnknown;
+          visit(index(cell[0], cell[1], cell[2]));
         }
       }
-  }
+  };
+  // Two passes: the marks and their count per voxel, then each voxel's
+  // triangles, ascending (placed from the last triangle down, at the end of
+  // the voxel's range; a triangle marks a voxel once).
+  const auto triangle_count = static_cast<std::uint32_t>(triangles.size());
+  near_first_.assign(work.size() + 1, 0);
+  for (std::uint32_t ti = 0; ti < triangle_count; ++ti)
+    mark(ti, [&](std::size_t v) {
+      work[v] = kUnknown;
+      ++near_first_[v + 1];
+    });
+  for (std::size_t v = 0; v < work.size(); ++v) near_first_[v + 1] += near_first_[v];
+  near_triangles_.resize(near_first_.back());
+  for (std::uint32_t ti = triangle_count; ti-- > 0;)
+    mark(ti, [&](std::size_t v) { near_triangles_[--near_first_[v + 1]] = ti; });
+  // near_first_[v + 1] is now where voxel v starts.
+  near_first_.erase(near_first_.begin());
+  near_first_.push_back(static_cast<std::uint32_t>(near_triangles_.size()));
 
   // The connected pieces of the clear voxels (through faces), in two passes
   // over the grid: provisional ids joined with union-find (a flood fill with
@@ -152,6 +191,62 @@ bool VoxelLocator::box_is_clear(const Point& a, const Point& b) const {
     for (int j = first[1]; j <= last[1]; ++j)
       for (int i = first[0]; i <= last[0]; ++i)
         if (labels_[index(i, j, k)] == kNear) return false;
+  return true;
+}
+
+// The segment, clipped to the grid, in pieces at most one voxel long along
+// each axis; each piece's box of voxels, grown by far more than the rounding
+// of the pieces' ends, so that the boxes cover every point of the segment in
+// the grid. The triangles are all in the grid, so the part outside it meets
+// none.
+bool VoxelLocator::candidates(const Point& a, const Point& b, std::vector<std::uint32_t>& out) const {
+  if (near_first_.empty()) return false;
+  // In voxel units, clipped to [0, n] on each axis.
+  Point p{}, d{};
+  for (int k = 0; k < 3; ++k) p[k] = (a[k] - lo_[k]) * inverse_step_, d[k] = (b[k] - lo_[k]) * inverse_step_ - p[k];
+  double t0 = 0, t1 = 1;
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(p[k]) || !std::isfinite(d[k])) return false;
+    constexpr double margin = 1e-6;  // voxels
+    const double lo = -margin, hi = n_[k] + margin;
+    if (d[k] == 0) {
+      if (p[k] < lo || p[k] > hi) {
+        out.clear();
+        return true;
+      }
+      continue;
+    }
+    double ta = (lo - p[k]) / d[k], tb = (hi - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+  }
+  out.clear();
+  if (t0 > t1) return true;
+  const double span = (t1 - t0) * std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])});
+  const auto pieces = static_cast<std::size_t>(std::ceil(span)) + 1;
+  if (pieces * 8 > kMaxCandidateVoxels) return false;
+  constexpr double grow = 1e-6;  // voxels; the pieces' ends are exact to ~1e-13 of n
+  std::size_t last_voxel = SIZE_MAX;
+  for (std::size_t i = 0; i < pieces; ++i) {
+    const double ta = t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(pieces);
+    const double tb = t0 + (t1 - t0) * static_cast<double>(i + 1) / static_cast<double>(pieces);
+    std::array<int, 3> first{}, last{};
+    for (int k = 0; k < 3; ++k) {
+      const double u = p[k] + ta * d[k], w = p[k] + tb * d[k];
+      first[k] = std::clamp(static_cast<int>(std::floor(std::min(u, w) - grow)), 0, n_[k] - 1);
+      last[k] = std::clamp(static_cast<int>(std::floor(std::max(u, w) + grow)), 0, n_[k] - 1);
+    }
+    for (int k = first[2]; k <= last[2]; ++k)
+      for (int j = first[1]; j <= last[1]; ++j)
+        for (int i2 = first[0]; i2 <= last[0]; ++i2) {
+          const std::size_t v = index(i2, j, k);
+          if (v == last_voxel) continue;
+          last_voxel = v;
+          out.insert(out.end(), near_triangles_.begin() + near_first_[v], near_triangles_.begin() + near_first_[v + 1]);
+        }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return true;
 }
 

@@ -6,6 +6,9 @@
 // connected piece of space between the surfaces, so all of it, and every voxel
 // joined to it through faces of such voxels, has the subdomain of any one point
 // of it. One ray per connected piece then answers all the points in it.
+// Near the surfaces each voxel keeps the triangles whose planes meet it, so
+// that a short segment there is tested against a few triangles instead of a
+// walk down an AABB tree.
 #pragma once
 
 #include <array>
@@ -44,6 +47,13 @@ class VoxelLocator {
   bool box_is_clear(const Point& a, const Point& b) const;
   static constexpr std::size_t kMaxBoxVoxels = 512;
 
+  // The triangles (their indices in the constructor's list, ascending, each
+  // once) that may meet the segment from a to b: every triangle that meets it
+  // is among them. False, with `out` unspecified, when the segment is longer
+  // than about kMaxCandidateVoxels / 8 voxels: ask the domain.
+  bool candidates(const Point& a, const Point& b, std::vector<std::uint32_t>& out) const;
+  static constexpr std::size_t kMaxCandidateVoxels = 2048;
+
   std::size_t voxels() const { return labels_.size(); }
   std::size_t clear_voxels() const { return clear_; }  // voxels that meet no triangle
   std::size_t pieces() const { return pieces_; }       // connected pieces of them (rays shot)
@@ -56,6 +66,8 @@ class VoxelLocator {
   std::array<int, 3> n_{0, 0, 0};
   static constexpr std::int16_t kNear = INT16_MIN;  // a voxel that meets a triangle
   std::vector<std::int16_t> labels_;                // subdomain, or kNear
+  // The triangles of voxel v: near_triangles_[near_first_[v] .. near_first_[v + 1]).
+  std::vector<std::uint32_t> near_first_, near_triangles_;
   std::size_t clear_ = 0, pieces_ = 0;
 };
 
