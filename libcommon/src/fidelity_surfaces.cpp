@@ -63,24 +63,67 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
       own.insert(own.end(), part.triangles.begin(), part.triangles.end());
     const TriangleSearch search(centred, own);  // leaves degenerate triangles out
     if (search.empty()) continue;
-    // Each triangle's worst point and its centroid's distance, in its own slot: the same sums on any thread count.
-    std::vector<std::pair<double, Point>> worst(list.size());
-    std::vector<double> centroid(list.size());
-    const auto measure = [&](std::size_t i) {
-      const Triangle& t = mesh.triangles[list[i]];
-      const Point a = mesh.vertices[t[0]] - o, b = mesh.vertices[t[1]] - o, c = mesh.vertices[t[2]] - o;
-      const std::array<Point, 7> points{a, b, c, (1.0 / 3) * (a + b + c), 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)};
-      worst[i] = {-1, a};
-      for (std::size_t k = 0; k < points.size(); ++k) {
-        const double d = std::sqrt(search.closest(points[k]).squared_distance) / diagonal;
-        if (k == 3) centroid[i] = d;
-        if (d > worst[i].first) worst[i] = {d, points[k]};
+    // The distances of the triangles' corners and edge midpoints, each point
+    // once (a corner is shared by about six triangles, an edge by two), then
+    // of the centroids; each in its own slot: the same sums on any thread count.
+    std::vector<std::uint32_t> corners;
+    std::vector<std::array<std::uint32_t, 2>> edges;
+    for (std::uint32_t t : list)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t u = mesh.triangles[t][k], v = mesh.triangles[t][(k + 1) % 3];
+        corners.push_back(u);
+        edges.push_back({std::min(u, v), std::max(u, v)});
       }
+    std::sort(corners.begin(), corners.end());
+    corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    const auto at = [&](std::uint32_t v) { return mesh.vertices[v] - o; };
+    // The midpoint as the triangles compute it: 0.5 * (a + b), and a + b == b + a.
+    const auto midpoint = [&](const std::array<std::uint32_t, 2>& e) { return 0.5 * (at(e[0]) + at(e[1])); };
+    const auto distance_to_surface = [&](const Point& p) {
+      return std::sqrt(search.closest(p).squared_distance) / diagonal;
     };
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, list.size(), 256),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) measure(i);
-                      });
+    std::vector<double> corner_distance(corners.size()), edge_distance(edges.size()), centroid(list.size());
+    const std::size_t points = corners.size() + edges.size() + list.size();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points, 256), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        if (i < corners.size()) {
+          corner_distance[i] = distance_to_surface(at(corners[i]));
+        } else if (i < corners.size() + edges.size()) {
+          edge_distance[i - corners.size()] = distance_to_surface(midpoint(edges[i - corners.size()]));
+        } else {
+          const Triangle& t = mesh.triangles[list[i - corners.size() - edges.size()]];
+          centroid[i - corners.size() - edges.size()] =
+              distance_to_surface((1.0 / 3) * (at(t[0]) + at(t[1]) + at(t[2])));
+        }
+      }
+    });
+    const auto corner_of = [&](std::uint32_t v) {
+      return corner_distance[static_cast<std::size_t>(std::lower_bound(corners.begin(), corners.end(), v) -
+                                                      corners.begin())];
+    };
+    const auto edge_of = [&](std::uint32_t u, std::uint32_t v) {
+      const std::array<std::uint32_t, 2> e{std::min(u, v), std::max(u, v)};
+      return edge_distance[static_cast<std::size_t>(std::lower_bound(edges.begin(), edges.end(), e) - edges.begin())];
+    };
+    // Each triangle's worst point: the first of its corners, centroid and
+    // edge midpoints (in that order) at the largest distance.
+    std::vector<std::pair<double, Point>> worst(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Triangle& t = mesh.triangles[list[i]];
+      const Point a = at(t[0]), b = at(t[1]), c = at(t[2]);
+      const std::array<std::pair<double, Point>, 7> measured{{{corner_of(t[0]), a},
+                                                              {corner_of(t[1]), b},
+                                                              {corner_of(t[2]), c},
+                                                              {centroid[i], (1.0 / 3) * (a + b + c)},
+                                                              {edge_of(t[0], t[1]), 0.5 * (a + b)},
+                                                              {edge_of(t[1], t[2]), 0.5 * (b + c)},
+                                                              {edge_of(t[2], t[0]), 0.5 * (c + a)}}};
+      worst[i] = {-1, a};
+      for (const auto& [d, p] : measured)
+        if (d > worst[i].first) worst[i] = {d, p};
+    }
     SurfaceFidelity f;
     f.id = id;
     f.name = model.surfaces[surface].name;

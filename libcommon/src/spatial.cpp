@@ -9,14 +9,16 @@
 
 #include "epick.hpp"
 #include "geotet/geometry.hpp"
+#include "search_kernel.hpp"
 
 namespace geotet {
 
 namespace {
 using Triangle3 = Kernel::Triangle_3;
+
 using Iterator = std::vector<Triangle3>::const_iterator;
-using Primitive = CGAL::AABB_triangle_primitive<Kernel, Iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+using Primitive = CGAL::AABB_triangle_primitive<SearchKernel, Iterator>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<SearchKernel, Primitive>>;
 
 }  // namespace
 

@@ -1,0 +1,116 @@
+// The tests of the AABB trees' kernel (search_kernel.hpp) give Epick's
+// answers: the ray's triangle test and the point's box test exactly, the
+// ray's box test never a false no.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "search_kernel.hpp"
+
+namespace geotet {
+namespace {
+
+using P = Kernel::Point_3;
+
+TEST(SearchKernel, TriangleTestIsEpicks) {
+  std::mt19937 random(17);
+  std::uniform_real_distribution<double> coordinate(-1, 1), unit(0, 1);
+  // Coordinates on a coarse grid half of the time, so that rays run through
+  // corners and edges and lie in triangles' planes.
+  const auto point = [&](bool grid) {
+    if (grid)
+      return P(std::round(coordinate(random) * 2), std::round(coordinate(random) * 2),
+               std::round(coordinate(random) * 2));
+    return P(coordinate(random), coordinate(random), coordinate(random));
+  };
+  const SearchKernel::Do_intersect_3 ours;
+  const Kernel::Do_intersect_3 epick;
+  int hits = 0, degenerate = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const bool grid = i % 2 == 0;
+    const Kernel::Triangle_3 t(point(grid), point(grid), point(grid));
+    if (t.is_degenerate()) continue;
+    P from = point(grid);
+    if (i % 7 == 0) {  // from a point of the triangle's edge or inside it
+      const double u = unit(random), v = i % 14 == 0 ? 0 : unit(random) * (1 - u);
+      from = t[0] + u * (t[1] - t[0]) + v * (t[2] - t[0]);
+    }
+    P through = point(grid);
+    if (i % 5 == 0) through = t[i % 3];  // through a corner
+    if (from == through) continue;
+    const Kernel::Ray_3 ray(from, through);
+    const bool expected = epick(ray, t);
+    ASSERT_EQ(ours(ray, t), expected) << "ray " << from << " -> " << through << ", triangle " << t;
+    ASSERT_EQ(ours(t, ray), expected);
+    hits += expected;
+    degenerate += CGAL::orientation(from, through, t[0], t[1]) == CGAL::ZERO ||
+                  CGAL::orientation(t[0], t[1], t[2], from) == CGAL::ZERO;
+  }
+  EXPECT_GT(hits, 10000);
+  EXPECT_GT(degenerate, 10000);  // the fallback's cases were tried too
+}
+
+TEST(SearchKernel, BoxTestNeverMissesWhatEpickMeets) {
+  std::mt19937 random(19);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  const SearchKernel::Do_intersect_3 ours;
+  const Kernel::Do_intersect_3 epick;
+  int meets = 0, extra = 0;
+  for (int i = 0; i < 200000; ++i) {
+    // Boxes near the origin and far from it (UTM-like coordinates).
+    const double shift = i % 2 ? 0 : 4.5e6;
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      const double a = coordinate(random), b = coordinate(random);
+      lo[k] = shift + std::min(a, b), hi[k] = shift + std::max(a, b);
+    }
+    if (i % 3 == 0) hi[i % 9 / 3] = lo[i % 9 / 3];  // a flat box
+    const CGAL::Bbox_3 box(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    const P from(shift + 2 * coordinate(random), shift + 2 * coordinate(random), shift + 2 * coordinate(random));
+    P through(shift + 2 * coordinate(random), shift + 2 * coordinate(random), shift + 2 * coordinate(random));
+    if (i % 4 == 0) through = P(from.x(), through.y(), through.z());  // parallel to a side
+    if (i % 8 == 0) through = P(lo[0], lo[1], lo[2]);                 // through a corner
+    if (from == through) continue;
+    const Kernel::Ray_3 ray(from, through);
+    const bool expected = epick(ray, box);
+    if (expected) {
+      ++meets;
+      ASSERT_TRUE(ours(ray, box)) << "ray " << from << " -> " << through << ", box " << box;
+      ASSERT_TRUE(ours(box, ray));
+    } else {
+      extra += ours(ray, box);
+    }
+  }
+  EXPECT_GT(meets, 20000);
+  EXPECT_LT(extra, meets / 100);  // a yes for a missed box is rare
+}
+
+TEST(SearchKernel, PointBoxTestIsEpicks) {
+  std::mt19937 random(23);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  const SearchKernel::Do_intersect_3 ours;
+  const Kernel::Do_intersect_3 epick;
+  int inside = 0, on_side = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double a = coordinate(random), b = coordinate(random), c = coordinate(random);
+    const CGAL::Bbox_3 box(std::min(a, 0.0), std::min(b, 0.0), std::min(c, 0.0), std::max(a, 0.0), std::max(b, 0.0),
+                           std::max(c, 0.0));
+    double p[3] = {coordinate(random), coordinate(random), coordinate(random)};
+    if (i % 3 == 0) p[i % 9 / 3] = i % 2 ? box.max(i % 9 / 3) : box.min(i % 9 / 3);  // on a side's plane
+    const Kernel::Sphere_3 point(P(p[0], p[1], p[2]), 0);
+    const bool expected = epick(point, box);
+    ASSERT_EQ(ours(point, box), expected) << "point (" << p[0] << ", " << p[1] << ", " << p[2] << "), box " << box;
+    ASSERT_EQ(ours(point, box, true), expected);
+    ASSERT_EQ(ours(box, point), expected);
+    inside += expected;
+    on_side += expected && i % 3 == 0;
+  }
+  EXPECT_GT(inside, 2000);
+  EXPECT_GT(on_side, 500);
+  // A sphere with a radius is Epick's own test.
+  const Kernel::Sphere_3 ball(P(2, 0, 0), 1.0001);
+  EXPECT_EQ(ours(ball, CGAL::Bbox_3(0, 0, 0, 1, 1, 1)), epick(ball, CGAL::Bbox_3(0, 0, 0, 1, 1, 1)));
+}
+
+}  // namespace
+}  // namespace geotet
