@@ -39,7 +39,6 @@
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/perturb_mesh_3.h>
 
-#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <optional>
@@ -126,9 +125,9 @@ void reset_sliver_cache(C3t3& c3t3, const Domain& domain) {
 // And the order of that first: the tree's traversal (AABB_tree::traversal,
 // public, documented as internal) is depth first, left child first, and
 // any_intersected_primitive returns the first primitive it meets that the
-// segment crosses, so the crossed primitive first in the order in which a
-// traversal that enters every node meets them. The voxel grid numbers the
-// triangles in that order, so its answer is the tree's
+// segment crosses: of the crossed primitives, the one that comes first in
+// the order in which a traversal entering every node meets them all. The
+// voxel grid numbers the triangles in that order, so its answer is the tree's
 // (CgalAdapter.GridOrderIsTheTreesTraversal). In 5.6 these are unchanged; a
 // later CGAL may make them private, and the Domain then asks CGAL's own
 // functors (slower, the same mesh).
