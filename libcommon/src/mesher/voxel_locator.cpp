@@ -99,19 +99,32 @@ VoxelLocator::VoxelLocator(const std::vector<std::array<Point, 3>>& triangles, c
   };
   // Two passes: the marks and their count per voxel, then each voxel's
   // triangles, ascending (placed from the last triangle down, at the end of
-  // the voxel's range; a triangle marks a voxel once).
+  // the voxel's range; a triangle marks a voxel once). The ranges are kept
+  // for the marked voxels only, found by rank in a bitmap of them: on RING
+  // A2's 8 million voxels, 1 MB of bitmap and ranks instead of 32 MB of
+  // offsets.
   const auto triangle_count = static_cast<std::uint32_t>(triangles.size());
-  near_first_.assign(work.size() + 1, 0);
-  for (std::uint32_t ti = 0; ti < triangle_count; ++ti)
-    mark(ti, [&](std::size_t v) {
-      work[v] = kUnknown;
-      ++near_first_[v + 1];
-    });
-  for (std::size_t v = 0; v < work.size(); ++v) near_first_[v + 1] += near_first_[v];
+  {
+    std::vector<std::uint32_t> count(work.size(), 0);
+    for (std::uint32_t ti = 0; ti < triangle_count; ++ti)
+      mark(ti, [&](std::size_t v) {
+        work[v] = kUnknown;
+        ++count[v];
+      });
+    near_bits_.assign((work.size() + 63) / 64, 0);
+    near_rank_.assign(near_bits_.size(), 0);
+    near_first_.assign(1, 0);
+    for (std::size_t v = 0; v < work.size(); ++v) {
+      if (v % 64 == 0) near_rank_[v / 64] = static_cast<std::uint32_t>(near_first_.size() - 1);
+      if (count[v] == 0) continue;
+      near_bits_[v / 64] |= std::uint64_t{1} << (v % 64);
+      near_first_.push_back(near_first_.back() + count[v]);
+    }
+  }
   near_triangles_.resize(near_first_.back());
   for (std::uint32_t ti = triangle_count; ti-- > 0;)
-    mark(ti, [&](std::size_t v) { near_triangles_[--near_first_[v + 1]] = ti; });
-  // near_first_[v + 1] is now where voxel v starts.
+    mark(ti, [&](std::size_t v) { near_triangles_[--near_first_[near_rank(v) + 1]] = ti; });
+  // near_first_[r + 1] is now where the r-th marked voxel starts.
   near_first_.erase(near_first_.begin());
   near_first_.push_back(static_cast<std::uint32_t>(near_triangles_.size()));
 
@@ -200,7 +213,7 @@ bool VoxelLocator::box_is_clear(const Point& a, const Point& b) const {
 // the grid. The triangles are all in the grid, so the part outside it meets
 // none.
 bool VoxelLocator::candidates(const Point& a, const Point& b, std::vector<std::uint32_t>& out) const {
-  if (near_first_.empty()) return false;
+  if (near_bits_.empty()) return false;
   // In voxel units, clipped to [0, n] on each axis.
   Point p{}, d{};
   for (int k = 0; k < 3; ++k) p[k] = (a[k] - lo_[k]) * inverse_step_, d[k] = (b[k] - lo_[k]) * inverse_step_ - p[k];
@@ -242,7 +255,9 @@ bool VoxelLocator::candidates(const Point& a, const Point& b, std::vector<std::u
           const std::size_t v = index(i2, j, k);
           if (v == last_voxel) continue;
           last_voxel = v;
-          out.insert(out.end(), near_triangles_.begin() + near_first_[v], near_triangles_.begin() + near_first_[v + 1]);
+          if (!(near_bits_[v / 64] >> (v % 64) & 1)) continue;
+          const std::size_t r = near_rank(v);
+          out.insert(out.end(), near_triangles_.begin() + near_first_[r], near_triangles_.begin() + near_first_[r + 1]);
         }
   }
   std::sort(out.begin(), out.end());

@@ -66,7 +66,15 @@ class VoxelLocator {
   std::array<int, 3> n_{0, 0, 0};
   static constexpr std::int16_t kNear = INT16_MIN;  // a voxel that meets a triangle
   std::vector<std::int16_t> labels_;                // subdomain, or kNear
-  // The triangles of voxel v: near_triangles_[near_first_[v] .. near_first_[v + 1]).
+  // The voxels that triangles mark (a bit each) and, per 64 voxels, how many
+  // are marked before them: a marked voxel's rank among the marked.
+  std::vector<std::uint64_t> near_bits_;
+  std::vector<std::uint32_t> near_rank_;
+  std::size_t near_rank(std::size_t v) const {
+    const std::uint64_t below = near_bits_[v / 64] & ((std::uint64_t{1} << (v % 64)) - 1);
+    return near_rank_[v / 64] + static_cast<std::size_t>(__builtin_popcountll(below));
+  }
+  // The triangles of the marked voxel of rank r: near_triangles_[near_first_[r] .. near_first_[r + 1]).
   std::vector<std::uint32_t> near_first_, near_triangles_;
   std::size_t clear_ = 0, pieces_ = 0;
 };
