@@ -204,9 +204,9 @@ inline Point round_offset(const SurfaceComplex& complex) {
   return offset;
 }
 
-// Voxels of the grid that answers CGAL's queries away from the surfaces
-// (voxel_locator.hpp): 500 per input triangle, between 1 and 8 million (2 to
-// 16 MB). The AABB tree's queries cost more with more triangles, and so does a
+// Voxels of the grid that answers CGAL's queries (voxel_locator.hpp): 500 per
+// input triangle, between 1 and 8 million (2 to 16 MB of labels, plus the
+// near voxels' triangle lists: 13 MB on RING A2). The AABB tree's queries cost more with more triangles, and so does a
 // coarse grid's miss: measured in single runs on RING A2 (16k triangles), 8
 // million voxels took its refinement from 32 to 8.5 s and 1 million to 15 s;
 // on the faulted testdata model (3k triangles) 1 and 8 million gave the same
