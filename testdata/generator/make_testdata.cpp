@@ -1028,6 +1028,49 @@ Model raw_faults() {
   return m;
 }
 
+// raw_pinchout: a lens that thins to nothing, as a modeller exports it. h1
+// (z = 20 + 0.05 x) and h2 (z = 40 - 0.03 y) run 1 m past every wall; the
+// lens's top is a dome on h1, z = h1 + 0.6 (1 - r^2 / 25^2) around (50, 40),
+// on a 28 x 28 grid mapped onto a disc of radius 25.5, so that it crosses h1
+// at about 2.7 degrees along a circle of radius 25 and a 0.5 m skirt hangs
+// below h1 (geo-conform trims it). The lens is at most 0.6 thick: 80 times
+// thinner than it is wide, to zero at its rim.
+Model raw_pinchout() {
+  Model m;
+  m.name = "raw_pinchout";
+  m.raw = true;
+  SurfaceOut h1 = make_surface("h1", SurfaceKind::horizon, {});
+  grid_sheet(
+      h1,
+      [](double x, double y) {
+        return Point{x, y, 20 + 0.05 * x};
+      },
+      -1, 101, -1, 81, 17, 14);
+  SurfaceOut lens_top = make_surface("lens_top", SurfaceKind::horizon, {});
+  grid_sheet(
+      lens_top,
+      [](double u, double v) {
+        // The square [-1, 1]^2 onto the disc of radius 25.5 (the elliptical grid mapping).
+        const double x = 50 + 25.5 * u * std::sqrt(1 - v * v / 2), y = 40 + 25.5 * v * std::sqrt(1 - u * u / 2);
+        const double r2 = (x - 50) * (x - 50) + (y - 40) * (y - 40);
+        return Point{x, y, 20 + 0.05 * x + 0.6 * (1 - r2 / (25.0 * 25.0))};
+      },
+      -1, 1, -1, 1, 28, 28);
+  SurfaceOut h2 = make_surface("h2", SurfaceKind::horizon, {});
+  grid_sheet(
+      h2,
+      [](double x, double y) {
+        return Point{x, y, 40 - 0.03 * y};
+      },
+      -1, 101, -1, 81, 17, 14);
+  m.surfaces = {h1, lens_top, h2};
+  m.strata = {{1, "lower", {{50, 40, 10}}, 0},
+              {2, "lens", {{50, 40, 22.8}}, 0},
+              {3, "middle", {{50, 40, 30}}, 0},
+              {4, "upper", {{50, 40, 50}}, 0}};
+  return m;
+}
+
 // ---------------------------------------------------------------------------
 // Random raw models for the soak (tests/soak/soak.py). `--random SEED` writes
 // random_SEED.gtc: sheets a modeller could export for the box [0,100] x
@@ -1256,6 +1299,7 @@ int main(int argc, char** argv) {
     write_model(layercake("broken_gap", v, h), dir);
     write_model(raw_faulted(), dir);
     write_model(raw_faults(), dir);
+    write_model(raw_pinchout(), dir);
   } catch (const std::exception& e) {
     std::cerr << "geotet-make-testdata: " << e.what() << '\n';
     return 1;

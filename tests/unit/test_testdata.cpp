@@ -41,7 +41,7 @@ const std::vector<std::string> kValid{"layercake", "faulted", "lens", "hardcorne
 const std::vector<std::string> kBroken{"broken_crossing", "broken_tjunction", "broken_hole", "broken_selfintersect",
                                        "broken_gap"};
 // Surfaces as modellers export them (geo-conform's input): .gtc and .seeds only.
-const std::vector<std::string> kRaw{"raw_faulted", "raw_faults"};
+const std::vector<std::string> kRaw{"raw_faulted", "raw_faults", "raw_pinchout"};
 constexpr double kBoxVolume = 100.0 * 80.0 * 60.0;
 // faulted_utm is faulted with every point moved by this offset.
 const Point kUtmOffset{1612345.5, 7812345.25, 350};

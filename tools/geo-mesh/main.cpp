@@ -154,6 +154,12 @@ int main(int argc, char** argv) {
                  "2000; 0: no budget): catches a refinement that does not converge")
       ->check(geotet::cli::number_in(0, 1e6))
       ->default_val(o.vertex_budget);
+  app.add_option("--thin-budget", o.thin_budget,
+                 "Tetrahedra the refinement of strata that thin out (lenses, pinch-outs) may add, about (0: as many "
+                 "as the rest of the mesh, at least 200000); past it the thinnest parts stay unresolved, with a "
+                 "warning that says where and what budget resolves them")
+      ->check(geotet::cli::count_at_least(0))
+      ->default_val(o.thin_budget);
   std::vector<std::string> time_limits;
   repeatable(
       app.add_option("--time-limit", time_limits,

@@ -107,6 +107,10 @@ struct MeshOptions {
   // distance on curved surfaces (testdata, RING A1, A2, A5; bench/
   // bench_budget.sh), so 100 leaves a margin of 13 or more.
   double vertex_budget = 100;
+  // Tetrahedra the refinement of thinning strata (lenses, pinch-outs) may add,
+  // about; 0: as many as the rest of the mesh, at least kDefaultThinBudget.
+  std::size_t thin_budget = 0;
+  static constexpr std::size_t kDefaultThinBudget = 200'000;
   double time_limit = 0;  // seconds for the whole run, 0: none
   // Seconds for one of CGAL's phases (kBudgetedPhases), 0: none. CGAL 5.5's
   // protection of feature curves takes seconds on the models we have measured

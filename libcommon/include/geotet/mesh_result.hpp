@@ -41,6 +41,24 @@ struct SizingPlan {
   std::vector<std::string> refined_requested;  // the user's sizes
   std::vector<std::string> refined_defaults;   // derived defaults
   double expected_vertices = 0;                // expected_vertex_count: what the sizes call for, roughly
+  // Strata that thin out (lenses, pinch-outs, onlaps: the 10th percentile of
+  // their thickness under a quarter of its median). The one-size thickness
+  // rule above skips them; their surfaces' facet sizes follow the local
+  // thickness instead, four times it, from seeds at the thickness samples,
+  // down to `thinning_floor`, the smallest size the thin budget allows
+  // (plan_thinning in sizing.cpp).
+  std::vector<bool> thinning;        // by subdomain id
+  std::vector<bool> patch_thinning;  // by patch: borders a thinning stratum
+  struct SizeSeed {
+    Point point;
+    double size;
+  };
+  std::vector<SizeSeed> thinning_seeds;
+  double thinning_floor = 0;
+  double thinning_rate = 0;               // how fast the sizes grow away from a seed
+  double thinning_distance_per_size = 0;  // the facet distance there, per facet size
+  // Where the budget stopped the refinement, the warning; otherwise a note.
+  std::string thinning_warning, thinning_note;
 };
 
 struct MeshPhase {

@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <set>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "geotet/geometry.hpp"
 #include "geotet/progress.hpp"
 #include "size_field.hpp"
+#include "sizing.hpp"
 
 namespace geotet::detail {
 
@@ -29,6 +31,22 @@ struct SizeTables {
   std::vector<double> curve;           // by curve id
   std::map<int, double> corner;        // by corner id
   double fallback = 1;                 // the smallest size, for indices not in the tables
+  // Thinning strata (SizingPlan::thinning): their seeds' field, and the
+  // patches, curves and corners where it bounds the sizes.
+  std::unique_ptr<SizeField> thinning;
+  std::vector<bool> thinning_patch;  // by CGAL patch id
+  std::vector<bool> thinning_curve;  // by curve id
+  std::set<int> thinning_corner;     // corner ids
+  double thinning_distance = 0;      // facet distance per size of the field
+
+  static bool in(const std::vector<bool>& set, int i) {
+    return i >= 0 && static_cast<std::size_t>(i) < set.size() && set[i];
+  }
+  // `size` bounded by the thinning field at p (times `per_size`) where it applies.
+  double thinned(double size, const std::vector<bool>& where, int i, const K::Point_3& p, double per_size = 1) const {
+    if (!thinning || !in(where, i)) return size;
+    return std::min(size, per_size * thinning->at(Point{p.x(), p.y(), p.z()}));
+  }
 
   static double lookup(const std::vector<double>& table, int i, double fallback) {
     return i >= 0 && static_cast<std::size_t>(i) < table.size() && table[i] > 0 ? table[i] : fallback;
@@ -80,35 +98,46 @@ struct CellSize {
 struct FacetSize {
   const SizeTables* t;
   const LiveSampler* live;
-  double operator()(const K::Point_3&, int, const Index& index) const {
+  double operator()(const K::Point_3& p, int, const Index& index) const {
     live->tick();
-    return SizeTables::lookup(t->facet_size, index, t->fallback);
+    return t->thinned(SizeTables::lookup(t->facet_size, index, t->fallback), t->thinning_patch, index, p);
   }
 };
 struct FacetDistance {
   const SizeTables* t;
-  double operator()(const K::Point_3&, int, const Index& index) const {
-    return SizeTables::lookup(t->facet_distance, index, t->fallback);
+  double operator()(const K::Point_3& p, int, const Index& index) const {
+    return t->thinned(SizeTables::lookup(t->facet_distance, index, t->fallback), t->thinning_patch, index, p,
+                      t->thinning_distance);
   }
 };
 struct EdgeSize {
   const SizeTables* t;
-  double operator()(const K::Point_3&, int dim, const Index& index) const {
+  double operator()(const K::Point_3& p, int dim, const Index& index) const {
     if (dim < 0) dim = -1 - dim;  // CGAL's marker for special balls
     if (dim == 0) {
       const auto it = t->corner.find(index);
-      return it != t->corner.end() ? it->second : t->fallback;
+      const double size = it != t->corner.end() ? it->second : t->fallback;
+      return t->thinning && t->thinning_corner.count(index)
+                 ? std::min(size, t->thinning->at(Point{p.x(), p.y(), p.z()}))
+                 : size;
     }
-    return SizeTables::lookup(t->curve, index, t->fallback);
+    return t->thinned(SizeTables::lookup(t->curve, index, t->fallback), t->thinning_curve, index, p);
   }
 };
 
 // The plan's sizes by CGAL's indices. Curves: the given edge size, or the
 // smallest facet size of the patches they border; corners: the smallest size
-// of their curves.
+// of their curves. Marks the thinning strata's patches, their curves and
+// corners (the field itself: thinning_field).
 inline SizeTables make_size_tables(const Domain& domain, const SizingPlan& plan,
                                    const std::vector<std::size_t>& patch_of_cgal) {
   SizeTables sizes;
+  sizes.thinning_distance = plan.thinning_distance_per_size;
+  sizes.thinning_patch.assign(patch_of_cgal.size(), false);
+  for (std::size_t pid = 0; pid < patch_of_cgal.size(); ++pid)
+    sizes.thinning_patch[pid] = patch_of_cgal[pid] != SurfaceIndex::npos &&
+                                patch_of_cgal[pid] < plan.patch_thinning.size() &&
+                                plan.patch_thinning[patch_of_cgal[pid]];
   sizes.cell = plan.cell_size;
   sizes.fallback = std::numeric_limits<double>::infinity();
   for (double s : plan.cell_size) sizes.fallback = s > 0 ? std::min(sizes.fallback, s) : sizes.fallback;
@@ -135,6 +164,9 @@ inline SizeTables make_size_tables(const Domain& domain, const SizingPlan& plan,
       if (!std::isfinite(size)) size = sizes.fallback;
     }
     sizes.curve[c] = size;
+    if (static_cast<std::size_t>(c) >= sizes.thinning_curve.size()) sizes.thinning_curve.resize(c + 1, false);
+    for (int pid : domain.get_incidences(c))
+      if (SizeTables::in(sizes.thinning_patch, pid)) sizes.thinning_curve[c] = true;
   }
   std::vector<std::pair<int, K::Point_3>> corners;
   domain.get_corners(std::back_inserter(corners));
@@ -142,10 +174,29 @@ inline SizeTables make_size_tables(const Domain& domain, const SizingPlan& plan,
     std::vector<int> incident;
     domain.get_corner_incident_curves(corner, std::back_inserter(incident));
     double size = std::numeric_limits<double>::infinity();
-    for (int c : incident) size = std::min(size, SizeTables::lookup(sizes.curve, c, sizes.fallback));
+    for (int c : incident) {
+      size = std::min(size, SizeTables::lookup(sizes.curve, c, sizes.fallback));
+      if (SizeTables::in(sizes.thinning_curve, c)) sizes.thinning_corner.insert(corner);
+    }
     sizes.corner[corner] = std::isfinite(size) ? size : sizes.fallback;
   }
   return sizes;
+}
+
+// The thinning strata's field over the model's box, in CGAL's coordinates
+// (the model's minus `offset`), on a grid no finer than half the floor; null
+// when the plan has no seeds.
+inline std::unique_ptr<SizeField> thinning_field(const SurfaceComplex& complex, const SizingPlan& plan,
+                                                 const Point& offset) {
+  if (plan.thinning_seeds.empty() || complex.vertices.empty()) return nullptr;
+  Point lo = complex.vertices.front() - offset, hi = lo;
+  for (const Point& v : complex.vertices)
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], v[a] - offset[a]), hi[a] = std::max(hi[a], v[a] - offset[a]);
+  std::vector<SizeField::Seed> seeds;
+  seeds.reserve(plan.thinning_seeds.size());
+  for (const SizingPlan::SizeSeed& s : plan.thinning_seeds) seeds.push_back({s.point - offset, s.size});
+  return std::make_unique<SizeField>(seeds, lo, hi, plan.thinning_rate, std::size_t{1} << 21,
+                                     0.5 * plan.thinning_floor);
 }
 
 // The size field of the surface mesh in c3t3 (Grading, above).

@@ -292,7 +292,8 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   result.cgal_patches = 0;
   for (std::size_t p : patch_of_cgal) result.cgal_patches += p != SurfaceIndex::npos;
 
-  const SizeTables sizes = make_size_tables(domain, run.plan, patch_of_cgal);
+  SizeTables sizes = make_size_tables(domain, run.plan, patch_of_cgal);
+  sizes.thinning = thinning_field(run.complex, run.plan, offset);
   std::vector<std::tuple<int, std::pair<K::Point_3, Index>, std::pair<K::Point_3, Index>>> curves;
   domain.get_curves(std::back_inserter(curves));
   result.feature_curves = curves.size();

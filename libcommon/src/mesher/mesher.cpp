@@ -236,6 +236,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   const SurfaceIndex index(complex);
   const std::vector<ThicknessSample> samples = thickness_samples(complex, index);
   result.sizing = plan_sizes(complex, options, measure_thickness(complex, samples));
+  plan_thinning(complex, samples, options, result.sizing);
   const SizingPlan& plan = result.sizing;
   report(progress, "thickness", 1.0);
   record("thickness");
@@ -243,6 +244,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (warn) warn(m);
   for (const std::string& m : plan.refined_defaults)
     if (note) note(m);
+  if (!plan.thinning_warning.empty() && warn) warn(plan.thinning_warning);
+  if (!plan.thinning_note.empty() && note) note(plan.thinning_note);
   if (note) {
     for (std::size_t id = 1; id < plan.thickness.size(); ++id) {
       const StratumThickness& t = plan.thickness[id];

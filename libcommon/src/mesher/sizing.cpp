@@ -21,6 +21,7 @@
 
 namespace geotet {
 
+using detail::format_fixed;
 using detail::format_number;
 
 namespace {
@@ -33,6 +34,16 @@ constexpr double kEdgeFloorPerEdgeSize = 1.0 / 8;   // protecting-ball floor
 constexpr double kEdgeFloorPerThickness = 1.0 / 4;
 constexpr double kSamplesPerPartSide = 512;
 constexpr double kMinimumThicknessPerDiagonal = 1e-5;
+// A stratum thins out when its 10th percentile thickness is under this share
+// of its median: a lens or pinch-out (the RING models' thin layers and the
+// faulted model's are 0.99 to 1.0; testdata's lens 0.19; RING A5's three
+// onlapping strata 0.17; A2's most uneven 0.31).
+constexpr double kThinningPerMedian = 0.25;
+// The thinning field's sizes grow by this much per unit of distance from a
+// seed, and a thickness sample stands for about this many tetrahedra per
+// vertex its refinement adds (a Delaunay mesh has 5 to 7).
+constexpr double kThinningRate = 0.25;
+constexpr double kTetrahedraPerVertex = 6;
 // thin_pieces: a piece thinner than the facet distance counts when its samples
 // are this share of the stratum's boundary (every acute junction has a few).
 constexpr double kThinPieceShare = 0.01;
@@ -110,6 +121,14 @@ void check_surface_keys(const SurfaceComplex& complex, const std::map<std::strin
       throw RejectedError(option + " " + name, "no surface is named '" + name + "'; the surfaces are " + known);
     }
   }
+}
+
+// Patch index (patch_sources order) by surface and part.
+std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> patch_indices(const SurfaceComplex& complex) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> patch_of;
+  const std::vector<PatchSource> patches = patch_sources(complex);
+  for (std::size_t i = 0; i < patches.size(); ++i) patch_of[{patches[i].surface, patches[i].part}] = i;
+  return patch_of;
 }
 
 }  // namespace
@@ -311,6 +330,12 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
   for (int id = 1; id <= n; ++id)
     plan.grade[id] = options.grade.value_or(cell_from_user[id] ? 0 : MeshOptions::kDefaultGrade);
 
+  plan.thinning.assign(static_cast<std::size_t>(n) + 1, false);
+  for (int id = 1; id <= n; ++id) {
+    const StratumThickness& t = plan.thickness[id];
+    plan.thinning[id] = std::isfinite(t.median) && t.median > 0 && t.thickness < kThinningPerMedian * t.median;
+  }
+
   // Surface patches: facet size and distance; then the thickness rule.
   check_surface_keys(complex, options.surface_facet_sizes, "--facet-size");
   check_surface_keys(complex, options.surface_facet_distances, "--facet-distance");
@@ -343,10 +368,15 @@ SizingPlan plan_sizes(const SurfaceComplex& complex, const MeshOptions& options,
     if (auto it = options.surface_facet_sizes.find(surface.name); it != options.surface_facet_sizes.end())
       size = it->second, user_size = true;
     // The thinnest stratum on either side decides (with a floor, so that a
-    // degenerate stratum cannot ask CGAL for a zero size).
+    // degenerate stratum cannot ask CGAL for a zero size); one that thins out
+    // has sizes of its own (plan_thinning).
     int thinnest = 0;
     for (int id : {sides.front, sides.back})
-      if (id > 0 && (thinnest == 0 || plan.thickness[id].thickness < plan.thickness[thinnest].thickness)) thinnest = id;
+      if (id > 0 && !plan.thinning[id] &&
+          (thinnest == 0 || plan.thickness[id].thickness < plan.thickness[thinnest].thickness))
+        thinnest = id;
+    plan.patch_thinning.push_back((sides.front > 0 && plan.thinning[sides.front]) ||
+                                  (sides.back > 0 && plan.thinning[sides.back]));
     const bool measured = thinnest > 0 && std::isfinite(plan.thickness[thinnest].thickness);
     const double thickness =
         measured ? std::max(plan.thickness[thinnest].thickness, plan.diagonal * kMinimumThicknessPerDiagonal) : 0;
@@ -428,9 +458,7 @@ double expected_vertex_count(const SurfaceComplex& complex, const SizingPlan& pl
 std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index,
                                      const std::vector<ThicknessSample>& samples, const SizingPlan& plan) {
   const int n = max_subdomain_id(complex);
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> patch_of;
-  const std::vector<PatchSource> patches = patch_sources(complex);
-  for (std::size_t i = 0; i < patches.size(); ++i) patch_of[{patches[i].surface, patches[i].part}] = i;
+  const auto patch_of = patch_indices(complex);
   struct Thin {
     double distance, weight, facet_distance;
     Point from;
@@ -447,6 +475,8 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
     if (patch == patch_of.end()) continue;
     const double facet_distance = plan.patch_facet_distance[patch->second];
     if (t.distance >= facet_distance) continue;  // the mesh can tell the two surfaces apart
+    // A thinning stratum's sizes follow its thickness down to a floor (plan_thinning warns below it).
+    if (plan.thinning[t.stratum]) continue;
     const std::uint32_t other = index.triangles()[t.hit].surface;
     Group& g = groups[{t.stratum, std::min(t.surface, other), std::max(t.surface, other)}];
     g.thin.push_back({t.distance, t.weight, facet_distance, t.from});
@@ -483,6 +513,99 @@ std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const Surfac
   std::vector<std::string> messages;
   for (auto& f : found) messages.push_back(std::move(f.second));
   return messages;
+}
+
+void plan_thinning(const SurfaceComplex& complex, const std::vector<ThicknessSample>& samples,
+                   const MeshOptions& options, SizingPlan& plan) {
+  const auto patch_of = patch_indices(complex);
+  struct Candidate {
+    Point at;
+    double size, weight, patch_size;
+    int stratum;
+  };
+  std::vector<Candidate> candidates;  // samples whose thickness asks for less than their patch's size
+  for (const ThicknessSample& t : samples) {
+    if (!plan.thinning[t.stratum]) continue;
+    const auto patch = patch_of.find({t.surface, t.part});
+    if (patch == patch_of.end()) continue;
+    const double patch_size = plan.patch_facet_size[patch->second];
+    const double size = kFacetSizePerThickness * std::max(t.distance, plan.diagonal * kMinimumThicknessPerDiagonal);
+    if (size < patch_size) candidates.push_back({t.from, size, t.weight, patch_size, t.stratum});
+  }
+  if (candidates.empty()) return;
+  // The surface vertices the seeds add at a floor: one per size squared of
+  // the area each stands for, less its patch's (as expected_vertex_count).
+  const auto added = [&candidates](double floor) {
+    double vertices = 0;
+    for (const Candidate& c : candidates) {
+      const double s = std::max(c.size, floor);
+      if (s < c.patch_size) vertices += c.weight * (1 / (s * s) - 1 / (c.patch_size * c.patch_size));
+    }
+    return vertices;
+  };
+  double smallest = candidates.front().size, largest = 0;
+  for (const Candidate& c : candidates)
+    smallest = std::min(smallest, c.size), largest = std::max(largest, c.patch_size);
+  const bool given = options.thin_budget > 0;
+  const double budget_tets = given ? static_cast<double>(options.thin_budget)
+                                   : std::max(static_cast<double>(MeshOptions::kDefaultThinBudget),
+                                              kTetrahedraPerVertex * plan.expected_vertices);
+  const double budget = budget_tets / kTetrahedraPerVertex;
+  double floor = smallest;
+  if (added(smallest) > budget) {
+    // added() falls as the floor rises: bisect on its logarithm.
+    double lo = std::log(smallest), hi = std::log(largest);
+    for (int i = 0; i < 60; ++i) {
+      const double mid = (lo + hi) / 2;
+      (added(std::exp(mid)) > budget ? lo : hi) = mid;
+    }
+    floor = std::exp(hi);
+  }
+  plan.thinning_floor = floor;
+  plan.thinning_rate = kThinningRate;
+  // The thickness rule's fifth of the thickness. Measured on testdata/raw_pinchout, two threads, the sliver
+  // removal off: the lens's volume 0.25 percent short in 240k vertices; at a tenth of the size (two fifths of
+  // the thickness) 2.3 percent in 127k; at a quarter (the thickness) 99 percent, the lens gone.
+  plan.thinning_distance_per_size = kDistancePerThickness / kFacetSizePerThickness;
+  for (const Candidate& c : candidates)
+    if (std::max(c.size, floor) < c.patch_size) plan.thinning_seeds.push_back({c.at, std::max(c.size, floor)});
+  const double extra = added(floor);
+  plan.expected_vertices += extra;
+
+  // The strata, and what the floor leaves unresolved.
+  std::map<int, std::pair<double, double>> area;  // by stratum: the candidates' area, of it under the floor
+  const Candidate* thinnest = nullptr;
+  for (const Candidate& c : candidates) {
+    area[c.stratum].first += c.weight;
+    if (c.size < floor) {
+      area[c.stratum].second += c.weight;
+      if (!thinnest || c.size < thinnest->size) thinnest = &c;
+    }
+  }
+  std::string strata;
+  for (const auto& [id, a] : area) {
+    const StratumThickness& t = plan.thickness[id];
+    strata += (strata.empty() ? "" : "; ") + stratum_label(complex, id) + " thins out (" + format_number(t.thickness) +
+              " thick at the 10th percentile, median " + format_number(t.median) + ", thinnest " +
+              format_number(std::max(0.0, t.minimum)) + ")";
+  }
+  const std::string sizes = ": the facet sizes of its surfaces follow its thickness, four times it, down to " +
+                            format_number(floor) + " (about " + format_fixed(kTetrahedraPerVertex * extra, 0) +
+                            " more tetrahedra)";
+  if (!thinnest) {
+    plan.thinning_note = strata + sizes;
+    return;
+  }
+  double unresolved = 0, total = 0;
+  for (const auto& [id, a] : area) total += a.first, unresolved += a.second;
+  const double needed = kTetrahedraPerVertex * added(smallest);
+  plan.thinning_warning = strata + sizes + ", as far as the " + (given ? "" : "default ") + "thin budget of " +
+                          format_fixed(budget_tets, 0) + " tetrahedra goes: where thinner than " +
+                          format_number(floor / kFacetSizePerThickness) + " (" +
+                          format_number(100 * unresolved / total) +
+                          " percent of its surfaces there, the thinnest near " + format_point(thinnest->at) +
+                          ") the mesh cannot follow it; --thin-budget " +
+                          format_fixed(std::ceil(needed / 1000) * 1000, 0) + " resolves it all";
 }
 
 }  // namespace geotet

@@ -48,6 +48,12 @@ std::vector<PatchSource> patch_sources(const SurfaceComplex& complex);
 std::vector<std::string> thin_pieces(const SurfaceComplex& complex, const SurfaceIndex& index,
                                      const std::vector<ThicknessSample>& samples, const SizingPlan& plan);
 
+// The sizes of strata that thin out (SizingPlan::thinning): seeds at their
+// thickness samples, four times the thickness, above the floor the thin budget
+// (MeshOptions::thin_budget) allows; adds their vertices to the expected count.
+void plan_thinning(const SurfaceComplex& complex, const std::vector<ThicknessSample>& samples,
+                   const MeshOptions& options, SizingPlan& plan);
+
 // The vertices a mesh with the plan's cell and facet sizes has, roughly
 // (from the strata's volumes and the surfaces' areas; curved surfaces, whose
 // facet distance asks for more, and --grade are not counted): the scale of the
