@@ -192,6 +192,11 @@ expect_in err "stratum 'middle' (2) is only about 0.342 thick between 'fault_a' 
 run 0 geo-mesh -v "$TESTDATA/hardcorner.gtc" -o hardcorner-listed.mesh
 [ "$(grep -c 'geo-mesh: hard place at .*feature curves meet at 1.00 degrees' "$WORK/err")" = 4 ] ||
   fail "-v did not list the 4 corners: $(grep 'hard place' "$WORK/err" | head -5)"
+# The worst tetrahedra by place (a note at -v unless some are elsewhere): the 1-degree places, with
+# their angle, the worst tetrahedron and where.
+expect_in err "tetrahedra under 10 or over 170 degrees: "
+expect_in err "where the input's own angles bound them ("
+expect_in err "'fault_a', 'fault_b', 1.00 degrees, the worst "
 run 1 geo-mesh --time-limit protection=0.001 "$TESTDATA/hardcorner.gtc" -o hardcorner-stopped.mesh
 expect_in err "4 feature corners under 5 degrees (smallest 1.00 at (50, 40,"
 no_leftovers hardcorner-stopped.mesh

@@ -81,6 +81,11 @@ struct MeshResult {
   double min_dihedral = 0, max_dihedral = 0;              // degrees
   std::size_t below_5_degrees = 0, below_10_degrees = 0;  // tetrahedra with a smaller dihedral angle
   std::size_t below_5_at_hard_places = 0;  // of those under 5, centroids where the input's angles bound them
+  // Tetrahedra under kBadMinDihedral or over kBadMaxDihedral degrees: with their
+  // centroids where the input's own angles bound them (a near-tangent wedge, a
+  // sharp corner: hard places), and elsewhere.
+  static constexpr double kBadMinDihedral = 10, kBadMaxDihedral = 170;
+  std::size_t bad_at_hard_places = 0, bad_elsewhere = 0;
   double seconds = 0;
 };
 

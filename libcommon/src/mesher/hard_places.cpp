@@ -20,10 +20,10 @@ namespace geotet {
 using detail::format_fixed;
 using detail::format_number;
 
-bool HardPlaces::bounds_angles_at(const Point& p) const {
+const HardPlaces::Zone* HardPlaces::zone_at(const Point& p) const {
   for (const Zone& z : angle_bound)
-    if (distance(p, z.centre) <= z.radius) return true;
-  return false;
+    if (distance(p, z.centre) <= z.radius) return &z;
+  return nullptr;
 }
 
 HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
@@ -88,7 +88,7 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
              " there and slivers are likely (--edge-min-size sets the floor)";
         ++corners;
         if (!sharpest || p.value < sharpest->value) sharpest = &p;
-        places.angle_bound.push_back({p.where, reach});
+        places.angle_bound.push_back({p.where, reach, "the corner of " + surfaces(p), p.value, p.surfaces});
         const std::string under = " under " + format_fixed(options.corner_angle, 0) + " degrees";
         kind = &kind_of("feature corners where curves meet" + under, "feature corner where curves meet" + under);
         value = format_fixed(p.value, 2) + " degrees";
@@ -121,7 +121,8 @@ HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan) {
             "or a smaller --edge-min-size)";
       } else if (check == Check::near_tangent) {
         // The wedge is thinner than the size within h / (2 sin(a/2)) of the junction, like a corner.
-        places.angle_bound.push_back({p.where, size / (2 * std::sin(p.value * M_PI / 360))});
+        places.angle_bound.push_back({p.where, size / (2 * std::sin(p.value * M_PI / 360)),
+                                      "the junction of " + surfaces(p), p.value, p.surfaces});
         m += "surfaces meet at " + format_fixed(p.value, 2) +
              " degrees along a junction: no tetrahedron in that wedge can have a dihedral angle above it";
         kind =

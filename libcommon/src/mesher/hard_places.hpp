@@ -31,9 +31,13 @@ struct HardPlaces {
   struct Zone {
     Point centre;
     double radius;
+    std::string what;  // "the junction of 'h1', 'f3'": places along one junction or at one corner share it
+    double angle;      // the input's angle there, degrees
+    std::vector<std::uint32_t> surfaces;  // that meet there
   };
   std::vector<Zone> angle_bound;
-  bool bounds_angles_at(const Point& p) const;
+  const Zone* zone_at(const Point& p) const;  // the first zone holding p, or null
+  bool bounds_angles_at(const Point& p) const { return zone_at(p) != nullptr; }
 };
 HardPlaces hard_places(const SurfaceComplex& complex, const SizingPlan& plan);
 

@@ -418,16 +418,107 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
                         angles[i] = {q[Metric::min_dihedral], q[Metric::max_dihedral]};
                       }
                     });
+  // The worst tetrahedra by where they are: one group per hard place kind and
+  // surfaces (the places along one junction share it), and the rest.
+  struct BadGroup {
+    std::size_t count = 0;
+    double lowest_angle = 180, highest_angle = 0;  // of the input there
+    double worst = 180;                            // the smallest of min dihedral and 180 - max
+    double worst_min = 180, worst_max = 0;
+    Point at{};
+  };
+  std::map<std::string, BadGroup> bad_at_places;
+  BadGroup bad_elsewhere;
+  // The input surfaces each vertex lies on (mesh triangle refs are surface
+  // index + 1): a tetrahedron is in a place's wedge when it lies within the
+  // place's reach and touches two of the surfaces that meet there (a zone's
+  // reach, where the surfaces are closer than the size, runs far from the
+  // junction along the wedge, and would take in everything around it).
+  std::vector<std::vector<std::uint32_t>> on_surfaces;
+  if (!places.angle_bound.empty()) {
+    on_surfaces.resize(v.size());
+    for (std::size_t i = 0; i < result.mesh.triangles.size(); ++i)
+      for (std::uint32_t corner : result.mesh.triangles[i]) {
+        auto& list = on_surfaces[corner];
+        const auto s = static_cast<std::uint32_t>(result.mesh.triangle_refs[i] - 1);
+        if (std::find(list.begin(), list.end(), s) == list.end()) list.push_back(s);
+      }
+  }
+  // The nearest such place, so that a wedge's tetrahedra go to its junction rather than a far corner's reach.
+  const auto wedge_of = [&](const Tetrahedron& t, const Point& centroid) -> const HardPlaces::Zone* {
+    const HardPlaces::Zone* nearest = nullptr;
+    double nearest_distance = 0;
+    for (const HardPlaces::Zone& z : places.angle_bound) {
+      const double d = distance(centroid, z.centre);
+      if (d > z.radius || (nearest && d >= nearest_distance)) continue;
+      std::size_t touched = 0;
+      for (std::uint32_t s : z.surfaces)
+        touched += std::any_of(t.begin(), t.end(), [&](std::uint32_t corner) {
+          const auto& list = on_surfaces[corner];
+          return std::find(list.begin(), list.end(), s) != list.end();
+        });
+      if (touched >= 2) nearest = &z, nearest_distance = d;
+    }
+    return nearest;
+  };
   for (std::size_t i = 0; i < tets.size(); ++i) {
     const Tetrahedron& t = tets[i];
     const auto [lowest, highest] = angles[i];
     result.min_dihedral = std::min(result.min_dihedral, lowest);
     result.max_dihedral = std::max(result.max_dihedral, highest);
     result.below_10_degrees += lowest < 10;
+    const bool bad = lowest < MeshResult::kBadMinDihedral || highest > MeshResult::kBadMaxDihedral;
+    if (!bad && lowest >= 5) continue;
+    const Point centroid = 0.25 * (v[t[0]] + v[t[1]] + v[t[2]] + v[t[3]]);
+    const HardPlaces::Zone* zone = places.zone_at(centroid);
     if (lowest < 5) {
       ++result.below_5_degrees;
-      result.below_5_at_hard_places += places.bounds_angles_at(0.25 * (v[t[0]] + v[t[1]] + v[t[2]] + v[t[3]]));
+      result.below_5_at_hard_places += zone != nullptr;
     }
+    if (!bad) continue;
+    zone = wedge_of(t, centroid);
+    BadGroup& g = zone ? bad_at_places[zone->what] : bad_elsewhere;
+    ++(zone ? result.bad_at_hard_places : result.bad_elsewhere);
+    ++g.count;
+    if (zone)
+      g.lowest_angle = std::min(g.lowest_angle, zone->angle), g.highest_angle = std::max(g.highest_angle, zone->angle);
+    const double worst = std::min(lowest, 180 - highest);
+    if (worst < g.worst) g.worst = worst, g.worst_min = lowest, g.worst_max = highest, g.at = centroid;
+  }
+  const std::size_t bad = result.bad_at_hard_places + result.bad_elsewhere;
+  if (bad > 0 && (warn || note)) {
+    const auto worst = [](const BadGroup& g) {
+      return "the worst " + format_fixed(g.worst_min, 2) + " / " + format_fixed(g.worst_max, 2) + " degrees at " +
+             format_point(g.at);
+    };
+    std::string m = std::to_string(bad) + " tetrahedra under " + format_fixed(MeshResult::kBadMinDihedral, 0) +
+                    " or over " + format_fixed(MeshResult::kBadMaxDihedral, 0) + " degrees: ";
+    if (result.bad_at_hard_places > 0) {
+      std::vector<std::pair<std::string, const BadGroup*>> groups;
+      for (const auto& [what, g] : bad_at_places) groups.emplace_back(what, &g);
+      std::stable_sort(groups.begin(), groups.end(),
+                       [](const auto& a, const auto& b) { return a.second->count > b.second->count; });
+      m += std::to_string(result.bad_at_hard_places) + " where the input's own angles bound them (";
+      for (std::size_t i = 0; i < groups.size() && i < kHardPlacesListed; ++i) {
+        const BadGroup& g = *groups[i].second;
+        m += (i ? "; " : "") + std::to_string(g.count) + " at " + groups[i].first + ", " +
+             (g.lowest_angle == g.highest_angle
+                  ? format_fixed(g.lowest_angle, 2)
+                  : format_fixed(g.lowest_angle, 2) + " to " + format_fixed(g.highest_angle, 2)) +
+             " degrees, " + worst(g);
+      }
+      if (groups.size() > kHardPlacesListed)
+        m += "; " + std::to_string(groups.size() - kHardPlacesListed) + " more places";
+      m += ")";
+    } else {
+      m += "none where the input's own angles bound them";
+    }
+    m += result.bad_elsewhere > 0
+             ? "; " + std::to_string(result.bad_elsewhere) + " elsewhere (" + worst(bad_elsewhere) + ")"
+             : "; none elsewhere";
+    // A warning where the sliver removal fell short of what the input allows; a note otherwise.
+    const auto& tell = result.bad_elsewhere > 0 ? warn : note;
+    if (tell) tell(m);
   }
   if (result.below_5_degrees > 0 && warn) {
     const std::size_t elsewhere = result.below_5_degrees - result.below_5_at_hard_places;
