@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# geo-mesh on the RING benchmark models A1 and A2 (../shared/data, GOCAD
+# geo-mesh on the RING benchmark models A1, A2 and A5 (../shared/data, GOCAD
 # Model3d with regions; skipped when absent): the defaults beside the paper's
 # optimisers (--paper: ODT, Lloyd, perturb, exude), one thread, the model's
-# default sizes. Issue 10 asks for a minimum dihedral angle of 10 degrees on
-# both in at most about twice the time of CGAL's defaults; this prints time,
-# count, peak memory, dihedral range, tetrahedra under 10 degrees and the
-# worst region volume error (each region's below the table).
+# default sizes. Issues 10 and 23 ask for a minimum dihedral angle of 10
+# degrees on them (23: outside the wedges and corners the input's angles
+# bound) in at most about twice the time of CGAL's defaults; this prints
+# time, count, peak memory, dihedral range, tetrahedra under 10 degrees, those
+# under 10 or over 170 away from such hard places ("off hard", from geo-mesh's
+# count by place) and the worst region volume error (each region's below).
 #
 #   bash bench/bench_ring.sh [BIN_DIR] [DATA_DIR]
 #
@@ -27,7 +29,7 @@ trap 'rm -rf "$WORK"' EXIT
 . "$here/bench/lib_mesh.sh"
 
 names=()
-for model in A1 A2; do
+for model in A1 A2 A5; do
   MODEL=$DATA/ringmesh_model$model/model$model.ml
   if [ ! -e "$MODEL" ]; then
     echo "(RING model $model absent: $MODEL)"
@@ -46,7 +48,7 @@ for model in A1 A2; do
   names+=("${model}_cgal")
 done
 [ ${#names[@]} -gt 0 ] || exit 0
-echo "geo-mesh on RING models A1 and A2, default sizes, one thread unless said, $(nproc) cores"
+echo "geo-mesh on RING models A1, A2 and A5, default sizes, one thread unless said, $(nproc) cores"
 echo
 header
 for name in "${names[@]}"; do

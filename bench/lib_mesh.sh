@@ -37,10 +37,10 @@ run() {
 
 # The table's header and one row per run (a failed run shows its error).
 header() {
-  printf "| %-34s | %8s | %8s | %8s | %7s | %6s | %6s | %6s | %8s |\n" \
-    "run" "wall s" "tets" "tets/s" "peak" "min dh" "max dh" "<10 dg" "worst %"
-  printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" "------------------------------------" "----------" "----------" \
-    "----------" "---------" "--------" "--------" "--------" "----------"
+  printf "| %-34s | %8s | %8s | %8s | %7s | %6s | %6s | %6s | %8s | %8s |\n" \
+    "run" "wall s" "tets" "tets/s" "peak" "min dh" "max dh" "<10 dg" "off hard" "worst %"
+  printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" "------------------------------------" "----------" "----------" \
+    "----------" "---------" "--------" "--------" "--------" "----------" "----------"
 }
 
 row() {
@@ -48,7 +48,7 @@ row() {
   local err=$WORK/$name.err
   awk -v label="$label" -v wall="$(cat "$WORK/$name.wall")" -v timefile="$WORK/$name.time" '
     BEGIN {
-      split(wall, w, " "); seconds = w[2] - w[1]; peak = "n/a"; worst = 0
+      split(wall, w, " "); seconds = w[2] - w[1]; peak = "n/a"; worst = 0; off = 0
       while ((getline line < timefile) > 0)
         if (line ~ /Maximum resident set size/) { n = split(line, f, " "); peak = sprintf("%.0f MB", f[n] / 1024) }
     }
@@ -58,12 +58,17 @@ row() {
       lo = d[3]; hi = d[5]
       match($0, /[0-9]+ tetrahedra under 10/); split(substr($0, RSTART, RLENGTH), u, " "); under = u[1]
     }
+    # Tetrahedra under 10 or over 170 degrees away from the hard places that bound them (geo-mesh -v).
+    /tetrahedra under 10 or over 170 degrees:/ {
+      if ($0 ~ /none elsewhere/) off = 0
+      else { match($0, /; [0-9]+ elsewhere/); split(substr($0, RSTART, RLENGTH), o, " "); off = o[2] }
+    }
     /: volume .*, error .* percent/ {
       e = $(NF - 1); if (e < 0) e = -e; if (e + 0 > worst + 0) worst = e
     }
     END {
-      printf "| %-34s | %8.1f | %8s | %8.0f | %7s | %6s | %6s | %6s | %8.3f |\n",
-        label, seconds, tets, tets / seconds, peak, lo, hi, under, worst
+      printf "| %-34s | %8.1f | %8s | %8.0f | %7s | %6s | %6s | %6s | %8s | %8.3f |\n",
+        label, seconds, tets, tets / seconds, peak, lo, hi, under, off, worst
     }' "$err"
 }
 
