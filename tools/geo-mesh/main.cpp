@@ -155,9 +155,10 @@ int main(int argc, char** argv) {
       ->check(geotet::cli::number_in(0, 1e6))
       ->default_val(o.vertex_budget);
   app.add_option("--thin-budget", o.thin_budget,
-                 "Tetrahedra the refinement of strata that thin out (lenses, pinch-outs) may add, about (0: as many "
-                 "as the rest of the mesh, at least 200000); past it the thinnest parts stay unresolved, with a "
-                 "warning that says where and what budget resolves them")
+                 "Tetrahedra the facet sizes of strata that thin out (lenses, pinch-outs) may add, as estimated "
+                 "from their thickness (0: as many as the rest of the mesh, at least 200000; the refinement of "
+                 "thin wedges adds several times the estimate); past it the thinnest parts stay unresolved, with "
+                 "a warning that says where and what budget resolves them")
       ->check(geotet::cli::count_at_least(0))
       ->default_val(o.thin_budget);
   std::vector<std::string> time_limits;

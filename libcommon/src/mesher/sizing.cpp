@@ -589,9 +589,13 @@ void plan_thinning(const SurfaceComplex& complex, const std::vector<ThicknessSam
               " thick at the 10th percentile, median " + format_number(t.median) + ", thinnest " +
               format_number(std::max(0.0, t.minimum)) + ")";
   }
+  // The estimate counts the facet sizes' vertices alone: the facet distance
+  // in a thin wedge refines far past them (measured on testdata/raw_pinchout,
+  // bench_pinchout.sh, the sliver removal off: 7 to 28 times the estimate).
   const std::string sizes = ": the facet sizes of its surfaces follow its thickness, four times it, down to " +
-                            format_number(floor) + " (about " + format_fixed(kTetrahedraPerVertex * extra, 0) +
-                            " more tetrahedra)";
+                            format_number(floor) + " (by those sizes alone about " +
+                            format_fixed(kTetrahedraPerVertex * extra, 0) +
+                            " more tetrahedra; the refinement of thin wedges adds several times that)";
   if (!thinnest) {
     plan.thinning_note = strata + sizes;
     return;
