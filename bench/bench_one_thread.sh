@@ -3,10 +3,11 @@
 # kept), with the mesh's quality:
 #   baseline    BASELINE's geo-mesh with its defaults (optional: a build of an
 #               earlier commit, e.g. BASELINE=/tmp/old/bin/geo-mesh)
-#   default     geo-mesh --threads 1 (CGAL's sequential refinement)
-#   --exude     the same with CGAL's sequential exuder
-#   parallel    CGAL's parallel refinement on one TBB thread
-#               (GEOTET_CGAL_TAG=parallel, a benchmark switch; no exuder)
+#   default     geo-mesh --threads 1 (CGAL's parallel refinement on one TBB
+#               thread, mesh_cgal.hpp's parallel_refinement)
+#   sequential  CGAL's sequential refinement (GEOTET_CGAL_TAG=sequential, a
+#               benchmark switch; what --threads 1 was before)
+#   --exude     with CGAL's sequential exuder (which takes the sequential refinement)
 # Models (MODELS, default all): the faulted bench model at cell size 2.2
 # (faulted@2.2) and at its defaults, layercake, lens, hardcorner, and RING A1
 # at sizes 250 (A1@250) and RING A1, A2, A5 at their defaults (../shared/data;
@@ -42,19 +43,19 @@ model_sizes() {
     *) echo "" ;;
   esac
 }
-configs=(default --exude parallel)
+configs=(default sequential --exude)
 [ -n "$baseline" ] && configs=(baseline "${configs[@]}")
 
 # run CONFIG MODEL: one run; prints "total refine MB tets p5 median mindh maxdh worst"
 run() {
-  local config=$1 model=$2 program=$bin/geo-mesh tag=sequential extra=()
+  local config=$1 model=$2 program=$bin/geo-mesh tag="" extra=()
   case $config in
     baseline) program=$baseline ;;
     --exude) extra=(--exude) ;;
-    parallel) tag=parallel ;;
+    sequential) tag=sequential ;;
   esac
   # shellcheck disable=SC2046
-  GEOTET_CGAL_TAG=$tag /usr/bin/time -f '%e %M' -o "$work/time" \
+  env ${tag:+GEOTET_CGAL_TAG=$tag} /usr/bin/time -f '%e %M' -o "$work/time" \
     "$program" $(model_sizes "$model") "${extra[@]}" --threads 1 -v "$(model_input "$model")" -o "$work/m.mesh" \
     2>"$work/log" || { echo "failed"; return; }
   local total kb refine worst
@@ -79,9 +80,9 @@ for model in ${MODELS:-$all_models}; do
   if [ -e "$(model_input "$model")" ]; then models+=("$model"); else echo "($model absent: $(model_input "$model"))"; fi
 done
 echo "geo-mesh --threads 1, $rounds interleaved rounds (fastest), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), $(date +%F)"
-printf '| %-11s | %-8s | %10s | %8s | %8s | %7s | %5s | %6s | %13s | %7s | %5s |\n' model run tetrahedra "refine s" \
+printf '| %-11s | %-10s | %10s | %8s | %8s | %7s | %5s | %6s | %13s | %7s | %5s |\n' model run tetrahedra "refine s" \
   "total s" "peak MB" "rr p5" "rr med" dihedral "worst %" ratio
-printf '|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n' ------------- ---------- ------------ ---------- ---------- --------- \
+printf '|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n' ------------- ------------ ------------ ---------- ---------- --------- \
   ------- -------- --------------- --------- -------
 for model in "${models[@]}"; do
   declare -A best=()
@@ -96,11 +97,11 @@ for model in "${models[@]}"; do
   reference=${best[default]%% *}
   for config in "${configs[@]}"; do
     if [ "${best[$config]}" = failed ]; then
-      printf '| %-11s | %-8s | failed |\n' "$model" "$config"
+      printf '| %-11s | %-10s | failed |\n' "$model" "$config"
       continue
     fi
     read -r total refine mb tets p5 median lo hi worst <<<"${best[$config]}"
-    printf '| %-11s | %-8s | %10s | %8s | %8s | %7s | %5s | %6s | %13s | %7s | %5s |\n' "$model" "$config" "$tets" \
+    printf '| %-11s | %-10s | %10s | %8s | %8s | %7s | %5s | %6s | %13s | %7s | %5s |\n' "$model" "$config" "$tets" \
       "$refine" "$total" "$mb" "$p5" "$median" "$lo-$hi" "$worst" \
       "$(awk "BEGIN{printf \"%.2f\", $total / $reference}")"
   done

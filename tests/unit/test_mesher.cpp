@@ -976,7 +976,11 @@ TEST(MesherLargeCoordinates, ModelAtUtmCoordinatesGivesTheShiftedMesh) {
   for (Point& p : there.vertices) p = p + shift;
   for (Subdomain& s : there.subdomains)
     if (s.seed) s.seed = *s.seed + shift;
-  const MeshOptions o = quick_options(0.2);
+  // Both meshes in this process: CGAL's sets of handles follow the heap's
+  // history (MesherDeterminism below), which its sequential refinement
+  // happens not to feel here and its parallel one, on one thread, does.
+  MeshOptions o = quick_options(0.2);
+  o.sequential_refinement = true;
   const MeshResult a = mesh_complex(here, o);
   const MeshResult b = mesh_complex(there, o);
   check_mesh(there, b.mesh, "split cube at (1.6e6, 7.8e6, 0)", largest_facet_distance(b));

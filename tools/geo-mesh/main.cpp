@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
                  "Exuder works on tetrahedra below this dihedral angle, degrees (0: all, slow)")
       ->default_val(o.exude.sliver_bound);
   app.add_option("--threads", o.threads,
-                 "Threads (0: all cores; 1: sequential, the same output every run; two are about 1.9x faster than one, "
-                 "their output differs run to run)")
+                 "Threads (0: all cores; 1: the same output every run; two are about 1.5x faster than one at millions "
+                 "of tetrahedra, their output differs run to run)")
       ->default_val(o.threads);
   app.add_option("--max-vertices", o.max_vertices, "Stop (and write nothing) past this many vertices (0: no limit)")
       ->check(geotet::cli::count_at_least(0))

@@ -79,6 +79,9 @@ struct ImproveReport {
   int passes = 0;
   std::size_t bulk_moves = 0, bulk_edge_removals = 0, bulk_face_flips = 0;
   int bulk_sweeps = 0;
+  // Wall seconds of the steps, for -v and bench/: the setup (adjacency,
+  // vertex freedoms), the bulk's flips and its smoothing, the sliver passes.
+  double setup_seconds = 0, bulk_flip_seconds = 0, smoothing_seconds = 0, sliver_seconds = 0;
 };
 
 // Improves `mesh` in place. Vertices on a surface triangle of the mesh are

@@ -96,7 +96,11 @@ struct MeshOptions {
   // degrees in 10 runs each of the faulted models, layercake, lens and RING
   // A1 and A2 (9.3 to 11.8 on faulted before them). One thread gives the
   // same bytes run after run.
-  int threads = 0;                        // 0: all cores; 1: sequential and deterministic
+  int threads = 0;  // 0: all cores; 1: deterministic
+  // CGAL's sequential refinement on one thread, instead of its parallel
+  // refinement on one thread (mesh_cgal.hpp, parallel_refinement): for the
+  // mesh made again when the parallel one leaves flat tetrahedra.
+  bool sequential_refinement = false;
   std::size_t max_vertices = 10'000'000;  // 0: no limit
   // The default budget of CGAL's phases, from the model: meshing stops
   // (nothing written) past this many times the vertices its sizes call for

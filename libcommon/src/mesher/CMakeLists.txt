@@ -8,6 +8,7 @@ add_library(geotet_mesher STATIC
   surface_index.cpp
   mesh_cgal.cpp
   improve.cpp
+  mesh_order.cpp
   size_field.cpp
   voxel_locator.cpp
   live_progress.cpp

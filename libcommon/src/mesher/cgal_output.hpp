@@ -18,9 +18,12 @@ namespace geotet::detail {
 
 // Fills result.mesh from the complex: only the vertices used, tetrahedra
 // positively oriented, triangles facing the front of their input part.
+// `frame` gets each vertex's coordinates as CGAL has them, before the
+// offset (the same for a model and the model moved: mesh_order.hpp sorts on
+// them).
 template <class C3t3>
 void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::size_t>& patch_of_cgal,
-                 const Point& offset, MeshResult& result) {
+                 const Point& offset, MeshResult& result, std::vector<Point>& frame) {
   using Vertex_handle = typename C3t3::Vertex_handle;
   TetMesh& mesh = result.mesh;
   // Our vertex ids by CGAL's time stamps (unique per vertex, about as many as
@@ -31,6 +34,7 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
   for (auto v : c3t3.triangulation().finite_vertex_handles()) last_stamp = std::max(last_stamp, v->time_stamp());
   std::vector<std::uint32_t> ids(last_stamp + 1, kUnset);
   mesh.vertices.reserve(c3t3.triangulation().number_of_vertices());
+  frame.reserve(c3t3.triangulation().number_of_vertices());
   mesh.tetrahedra.reserve(c3t3.number_of_cells_in_complex());
   mesh.tetrahedron_refs.reserve(c3t3.number_of_cells_in_complex());
   auto id = [&](Vertex_handle v) {
@@ -38,7 +42,8 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
     if (slot == kUnset) {
       slot = static_cast<std::uint32_t>(mesh.vertices.size());
       const auto& p = v->point();
-      mesh.vertices.push_back(Point{p.x(), p.y(), p.z()} + offset);
+      frame.push_back(Point{p.x(), p.y(), p.z()});
+      mesh.vertices.push_back(frame.back() + offset);
       mesh.vertex_refs.push_back(0);
     }
     return slot;

@@ -20,6 +20,7 @@
 
 #include "flat_map.hpp"
 #include "geotet/geometry.hpp"
+#include "geotet/stopwatch.hpp"
 #include "geotet/topology.hpp"
 #include "surface_index.hpp"
 
@@ -125,7 +126,8 @@ Groups by_vertex(std::size_t vertices, const std::vector<Element>& elements) {
 class Improver {
  public:
   Improver(TetMesh& mesh, const SurfaceIndex* surfaces, const ImproveOptions& options)
-      : mesh_(mesh),
+      : setup_(),
+        mesh_(mesh),
         points_(
             std::move(mesh.vertices)),  // moved, not copied (0.01-0.02 s at 250k tetrahedra); write_back returns them
         surfaces_(surfaces),
@@ -149,11 +151,13 @@ class Improver {
 
   ImproveReport run() {
     ImproveReport report;
+    report.setup_seconds = setup_.seconds();
     const auto before = worst(&report.slivers_before);
     report.min_dihedral_before = before[0], report.max_dihedral_before = before[1];
     if (options_.smoothing_sweeps > 0) improve_bulk(report);
     const std::size_t max_splits =
         std::max(kMinSplits, static_cast<std::size_t>(kMaxSplitShare * static_cast<double>(points_.size())));
+    const Stopwatch slivers_watch;
     for (int pass = 0; pass < options_.max_passes; ++pass) {
       const std::vector<double> q_all = qualities();
       std::vector<std::pair<double, std::uint32_t>> slivers;
@@ -198,6 +202,7 @@ class Improver {
       }
       if (changes == 0) break;
     }
+    report.sliver_seconds = slivers_watch.seconds();
     const auto after = worst(&report.slivers_after);
     report.min_dihedral_after = after[0], report.max_dihedral_after = after[1];
     report.flat_on_surfaces = surface_diagonals_;
@@ -231,6 +236,16 @@ class Improver {
   void move(std::uint32_t v, const Point& p) {
     points_[v] = p;
     for (std::uint32_t t : incident_[v]) quality_[t] = kUnknown;
+  }
+
+  // Every live tetrahedron's quality into the cache, in parallel (each into
+  // its own slot: the same values with any number of threads).
+  void cache_qualities() const {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tets_.size(), 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t t = r.begin(); t != r.end(); ++t)
+                          if (alive_[t]) quality(static_cast<std::uint32_t>(t));
+                      });
   }
 
   // Every live tetrahedron's quality (180 for the dead), computed in parallel
@@ -579,20 +594,50 @@ class Improver {
     return classes;
   }
 
+  // What the bulk smoothing judges a tetrahedron by: its radius ratio and,
+  // under kShapeCheckedBelow, its shape angle.
+  struct BulkValue {
+    double ratio = kUnknown, shape = 180;
+  };
+  BulkValue bulk_value(std::uint32_t t, std::uint32_t v, const Point& p) const {
+    std::array<Point, 4> q;
+    for (int i = 0; i < 4; ++i) q[i] = tets_[t][i] == v ? p : points_[tets_[t][i]];
+    BulkValue b;
+    b.ratio = tet_radius_ratio(q[0], q[1], q[2], q[3]);
+    if (b.ratio < kShapeCheckedBelow) b.shape = shape_from(dihedral_extremes(q[0], q[1], q[2], q[3]));
+    return b;
+  }
+
   struct StarBulk {
     double worst_ratio = 1, ratio_sum = 0, worst_shape = 180;
+    std::size_t judged = 0;  // tetrahedra judged: all of the star, or up to the first inverted one
+    void add(const BulkValue& b) {
+      worst_ratio = std::min(worst_ratio, b.ratio);
+      ratio_sum += b.ratio;
+      worst_shape = std::min(worst_shape, b.shape);
+      ++judged;
+    }
   };
-  StarBulk star_bulk(std::uint32_t v, const Point& p) const {
+  // The star of v with v at p; each tetrahedron's values into `values`.
+  StarBulk star_bulk(std::uint32_t v, const Point& p, std::vector<BulkValue>& values) const {
+    StarBulk s;
+    values.clear();
+    for (std::uint32_t t : incident_[v]) {
+      values.push_back(bulk_value(t, v, p));
+      s.add(values.back());
+      if (values.back().ratio <= 0) break;
+    }
+    return s;
+  }
+  // The star of v where it is, from the values its tetrahedra had when they
+  // were last judged (the same numbers: the same points, in the same order).
+  StarBulk star_bulk_here(std::uint32_t v) const {
     StarBulk s;
     for (std::uint32_t t : incident_[v]) {
-      std::array<Point, 4> q;
-      for (int i = 0; i < 4; ++i) q[i] = tets_[t][i] == v ? p : points_[tets_[t][i]];
-      const double r = tet_radius_ratio(q[0], q[1], q[2], q[3]);
-      s.worst_ratio = std::min(s.worst_ratio, r);
-      s.ratio_sum += r;
-      if (r < kShapeCheckedBelow)
-        s.worst_shape = std::min(s.worst_shape, shape_from(dihedral_extremes(q[0], q[1], q[2], q[3])));
-      if (r <= 0) break;
+      BulkValue& b = bulk_values_[t];
+      if (std::isnan(b.ratio)) b = bulk_value(t, v, points_[v]);
+      s.add(b);
+      if (b.ratio <= 0) break;
     }
     return s;
   }
@@ -626,15 +671,17 @@ class Improver {
   // that passes, the costly part).
   bool smooth_for_bulk(std::uint32_t v) {
     const Point start = points_[v];
-    const StarBulk before = star_bulk(v, start);
+    const StarBulk before = star_bulk_here(v);
     if (before.worst_ratio > kBulkSettled) return false;
     const std::optional<Point> target = odt_point(v);
     if (!target) return false;
     const Point step = constrain(v, *target - start);
     if (norm(step) == 0) return false;
     const double worst_shape = std::min(before.worst_shape, options_.target_angle);
+    thread_local std::vector<BulkValue> values;  // of the star last judged
+    StarBulk after;
     auto better = [&](const Point& p) {
-      const StarBulk after = star_bulk(v, p);
+      after = star_bulk(v, p, values);
       return after.worst_ratio >= std::min(before.worst_ratio, kBulkFloor) &&
              after.ratio_sum > before.ratio_sum * (1 + 1e-6) && after.worst_shape >= worst_shape;
     };
@@ -645,6 +692,10 @@ class Improver {
       if (freedom_[v] == Freedom::curved && !(place(v, candidate) && better(candidate) && keeps_surface(v, candidate)))
         continue;
       move(v, candidate);
+      // The values judged at the candidate are the star's now (v's
+      // tetrahedra are its own within its class).
+      const std::vector<std::uint32_t>& star = incident_[v];
+      for (std::size_t i = 0; i < star.size(); ++i) bulk_values_[star[i]] = i < after.judged ? values[i] : BulkValue{};
       return true;
     }
     return false;
@@ -655,9 +706,10 @@ class Improver {
   std::size_t flip_for_bulk(double bound, ImproveReport& report) {
     bulk_mode_ = true;
     std::fill(quality_.begin(), quality_.end(), kUnknown);
+    cache_qualities();  // in parallel: serially, the scan was a third of a later sweep's flips
     std::vector<std::pair<double, std::uint32_t>> poor;
     for (std::uint32_t t = 0; t < tets_.size(); ++t)
-      if (alive_[t] && quality(t) < kBulkScale * bound) poor.emplace_back(quality(t), t);
+      if (alive_[t] && quality_[t] < kBulkScale * bound) poor.emplace_back(quality_[t], t);
     std::sort(poor.begin(), poor.end());
     std::size_t flips = 0;
     for (std::size_t i = 0; i < poor.size(); ++i) {
@@ -687,7 +739,11 @@ class Improver {
 
   void improve_bulk(ImproveReport& report) {
     for (int sweep = 0; sweep < options_.smoothing_sweeps; ++sweep) {
+      const Stopwatch flips_watch;
       flip_for_bulk(kBulkFlipBelow, report);
+      report.bulk_flip_seconds += flips_watch.seconds();
+      const Stopwatch smoothing_watch;
+      bulk_values_.assign(tets_.size(), BulkValue{});  // the flips made new tetrahedra
       const std::vector<std::vector<std::uint32_t>> classes = independent_classes();
       std::size_t moved = 0;
       for (std::size_t c = 0; c < classes.size(); ++c) {
@@ -702,6 +758,7 @@ class Improver {
             },
             std::plus<>());
       }
+      report.smoothing_seconds += smoothing_watch.seconds();
       report.bulk_moves += moved;
       ++report.bulk_sweeps;
       if (moved == 0) break;
@@ -1093,6 +1150,7 @@ class Improver {
       for (std::uint32_t& v : e) v = renumber[v];
   }
 
+  Stopwatch setup_;  // first member: it times the constructor
   TetMesh& mesh_;
   std::vector<Point> points_;
   const SurfaceIndex* surfaces_;
@@ -1114,6 +1172,11 @@ class Improver {
   detail::FlatMap<FaceKey, std::size_t, FaceHash> surface_faces_{kNoFace};  // -> index in mesh_.triangles
   std::size_t surface_diagonals_ = 0;                                       // flat tetrahedra taken off a surface
   bool bulk_mode_ = false;  // shape_angle is the radius ratio (scaled), for the bulk's flips
+  // The bulk smoothing's values of each tetrahedron where its vertices are,
+  // kept through the moves of a sweep, so that judging a star before a move
+  // costs nothing (each slot written only from the task of one of its
+  // vertices: a class's vertices share no tetrahedron).
+  mutable std::vector<BulkValue> bulk_values_;
 };
 
 }  // namespace

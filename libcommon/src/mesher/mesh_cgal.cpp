@@ -34,6 +34,7 @@
 #include "geotet/geometry.hpp"
 #include "live_progress.hpp"
 #include "mesh_cgal.hpp"
+#include "mesh_order.hpp"
 #include "message_numbers.hpp"
 
 namespace geotet::detail {
@@ -243,14 +244,32 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   // of a 4.5 s run, and to_tet_mesh takes only the vertices the complex uses.
   start = Clock::now();
   report(run.progress, "output", 0.0);
-  to_tet_mesh(c3t3, run, patch_of_cgal, offset, result);
+  {
+    std::vector<Point> frame;
+    to_tet_mesh(c3t3, run, patch_of_cgal, offset, result, frame);
+    order_for_locality(result.mesh, frame);
+  }
   // Freeing the triangulation took 0.025 s at 250k tetrahedra (measured):
   // with several threads, another thread does it while the sliver removal starts.
-  if (parallel && run.background)
+  if (parallel && thread_count(options) > 1 && run.background)
     run.background->run([c3t3 = std::shared_ptr<C3t3>(std::move(c3t3_owner))]() mutable { c3t3.reset(); });
 }
 
 }  // namespace
+
+bool parallel_refinement(const MeshOptions& options) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if (thread_count(options) > 1) return true;
+  if (const char* tag = std::getenv("GEOTET_CGAL_TAG")) {
+    if (std::string(tag) == "parallel") return true;
+    if (std::string(tag) == "sequential") return false;
+  }
+  return !options.sequential_refinement && !options.perturb.enabled && !options.exude.enabled;
+#else
+  (void)options;
+  return false;
+#endif
+}
 
 void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   // Deterministic random choices (initial points) run after run.
@@ -318,10 +337,7 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   }
 
 #ifdef CGAL_LINKED_WITH_TBB
-  // GEOTET_CGAL_TAG=parallel runs CGAL's parallel refinement on one thread
-  // too, for benchmarks (bench/bench_one_thread.sh).
-  const char* tag = std::getenv("GEOTET_CGAL_TAG");
-  if (threads > 1 || (tag && std::string(tag) == "parallel")) {
+  if (parallel_refinement(run.options)) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     mesh_with<CGAL::Parallel_tag>(run, domain, sizes, grading, patch_of_cgal, offset, install_locator, result);
     return;

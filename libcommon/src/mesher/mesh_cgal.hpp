@@ -60,6 +60,17 @@ inline int thread_count(const MeshOptions& options) {
   return options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
+// Whether CGAL's parallel refinement (CGAL::Parallel_tag) meshes: with
+// several threads, and on one thread too unless the options ask for CGAL's
+// sliver perturber or exuder, whose parallel versions stop only at a time
+// limit (the same options would give other meshes on another machine), or
+// for the sequential path (the flat-tetrahedron fallback). One thread of the
+// parallel refinement is deterministic and refines in about half the
+// sequential one's time, for 40 percent more memory
+// (bench/bench_one_thread.sh). GEOTET_CGAL_TAG=parallel or sequential
+// overrides it on one thread, for benchmarks.
+bool parallel_refinement(const MeshOptions& options);
+
 // Fills result.mesh, result.phases and the counts.
 void run_cgal_mesher(const CgalRun& run, MeshResult& result);
 

@@ -359,7 +359,12 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
           " contractions, " + std::to_string(r.edge_splits) + " splits, " + std::to_string(r.passes) +
           " passes; bulk: " + std::to_string(r.bulk_moves) + " moves in " + std::to_string(r.bulk_sweeps) + " sweeps)";
       report(progress, "improve", 1.0, phase.outcome);
-      if (note) note("improve: " + phase.outcome);
+      if (note) {
+        note("improve: " + phase.outcome);
+        note("improve steps: setup " + format_fixed(r.setup_seconds, 2) + " s, bulk flips " +
+             format_fixed(r.bulk_flip_seconds, 2) + " s, smoothing " + format_fixed(r.smoothing_seconds, 2) +
+             " s, sliver passes " + format_fixed(r.sliver_seconds, 2) + " s");
+      }
       result.phases.push_back(std::move(phase));
     }
   };
@@ -372,7 +377,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // remains, which FLAC3D cannot use and the sequential mesher does not make,
   // has the mesh made again with one thread.
   // (No scan when the sliver removal's minimum is above the bound already.)
-  if (threads > 1 && options.improve && result.improvement.min_dihedral_after < kFlatDegrees) {
+  if (detail::parallel_refinement(options) && options.improve && result.improvement.min_dihedral_after < kFlatDegrees) {
     std::size_t flat = 0;
     const auto& v = result.mesh.vertices;
     for (const Tetrahedron& t : result.mesh.tetrahedra)
@@ -384,9 +389,10 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
         warn("CGAL's parallel mesher left " + std::to_string(flat) + " flat tetrahedra (a dihedral angle under " +
              format_fixed(kFlatDegrees, 0) +
              " degree) that the sliver removal cannot remove, away from any hard place; "
-             "meshing again with one thread");
+             "meshing again with CGAL's sequential refinement on one thread");
       MeshOptions sequential = options;
       sequential.threads = 1;
+      sequential.sequential_refinement = true;
       result.mesh = TetMesh{};
       result.flipped_tetrahedra = 0;
       result.improvement = ImproveReport{};
@@ -521,15 +527,12 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
     if (tell) tell(m);
   }
   if (result.below_5_degrees > 0 && warn) {
-    const std::size_t elsewhere = result.below_5_degrees - result.below_5_at_hard_places;
     std::string m = std::to_string(result.below_5_degrees) +
                     " tetrahedra with a dihedral angle under 5 degrees remain (smallest " +
                     format_fixed(result.min_dihedral, 2) + ")";
     if (result.below_5_at_hard_places > 0)
       m += ", " + std::to_string(result.below_5_at_hard_places) +
            " of them where the hard places above (small-angle corners, near-tangent surfaces) bound the angles";
-    if (elsewhere > 0 && threads > 1)
-      m += "; CGAL's parallel mesher leaves more slivers than the sequential one: try --threads 1";
     warn(m + "; geo-quality locates them");
   }
   record("check");
