@@ -29,6 +29,9 @@ std::vector<std::uint32_t> hilbert_numbers(const std::vector<Point>& vertices) {
   for (const Point& p : vertices) points.emplace_back(p[0], p[1], p[2]);
   std::vector<std::uint32_t> order(vertices.size());
   std::iota(order.begin(), order.end(), 0u);
+  // The curve's medians split ties by the order they are given: start from
+  // the points' own order, so that the numbers depend on the points alone.
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return vertices[a] < vertices[b]; });
   const auto map = CGAL::make_property_map(static_cast<const std::vector<K::Point_3>&>(points));
   using Traits = CGAL::Spatial_sort_traits_adapter_3<K, std::remove_const_t<decltype(map)>>;
   const CGAL::Hilbert_sort_3<Traits, CGAL::Hilbert_sort_median_policy, CGAL::Parallel_if_available_tag> sort{
@@ -37,6 +40,41 @@ std::vector<std::uint32_t> hilbert_numbers(const std::vector<Point>& vertices) {
   std::vector<std::uint32_t> number(vertices.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) number[order[i]] = i;
   return number;
+}
+
+// Elements (tetrahedra or triangles, with their refs) by their corners,
+// smallest first: a counting sort by the smallest corner (linear), then
+// each vertex's few by the rest, so that the order depends on the
+// elements alone, not on the order they came in.
+template <std::size_t N>
+void sort_by_corners(std::vector<std::array<std::uint32_t, N>>& elements, std::vector<int>& refs,
+                     std::size_t vertices) {
+  using Element = std::array<std::uint32_t, N>;
+  const auto corners = [](Element e) {
+    std::sort(e.begin(), e.end());
+    return e;
+  };
+  std::vector<std::uint32_t> start(vertices + 1, 0);
+  for (const Element& e : elements) ++start[*std::min_element(e.begin(), e.end()) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> order(elements.size());
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (std::uint32_t i = 0; i < elements.size(); ++i)
+      order[next[*std::min_element(elements[i].begin(), elements[i].end())]++] = i;
+  }
+  for (std::size_t v = 0; v < vertices; ++v)
+    std::sort(order.begin() + start[v], order.begin() + start[v + 1], [&](std::uint32_t a, std::uint32_t b) {
+      return std::pair(corners(elements[a]), a) < std::pair(corners(elements[b]), b);
+    });
+  std::vector<Element> sorted(elements.size());
+  std::vector<int> sorted_refs(refs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    sorted[i] = elements[order[i]];
+    if (!refs.empty()) sorted_refs[i] = refs[order[i]];
+  }
+  elements = std::move(sorted);
+  refs = std::move(sorted_refs);
 }
 
 template <class T>
@@ -58,21 +96,8 @@ void order_for_locality(TetMesh& mesh, const std::vector<Point>& sort_by) {
   for (Triangle& t : mesh.triangles)
     for (std::uint32_t& v : t) v = number[v];
 
-  // Tetrahedra by their smallest vertex, in their old order within one
-  // (a counting sort: linear, stable).
-  const auto smallest = [](const Tetrahedron& t) { return std::min(std::min(t[0], t[1]), std::min(t[2], t[3])); };
-  std::vector<std::uint32_t> start(mesh.vertices.size() + 1, 0);
-  for (const Tetrahedron& t : mesh.tetrahedra) ++start[smallest(t) + 1];
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<Tetrahedron> tetrahedra(mesh.tetrahedra.size());
-  std::vector<int> refs(mesh.tetrahedron_refs.size());
-  for (std::size_t i = 0; i < mesh.tetrahedra.size(); ++i) {
-    const std::uint32_t at = start[smallest(mesh.tetrahedra[i])]++;
-    tetrahedra[at] = mesh.tetrahedra[i];
-    if (!refs.empty()) refs[at] = mesh.tetrahedron_refs[i];
-  }
-  mesh.tetrahedra = std::move(tetrahedra);
-  mesh.tetrahedron_refs = std::move(refs);
+  sort_by_corners(mesh.tetrahedra, mesh.tetrahedron_refs, mesh.vertices.size());
+  sort_by_corners(mesh.triangles, mesh.triangle_refs, mesh.vertices.size());
 
   // Feature edges from their smaller end, sorted (as CGAL's output wrote them).
   std::vector<std::tuple<std::uint32_t, std::uint32_t, int>> edges;
