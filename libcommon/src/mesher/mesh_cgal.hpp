@@ -65,10 +65,11 @@ inline int thread_count(const MeshOptions& options) {
 // sliver perturber or exuder, whose parallel versions stop only at a time
 // limit (the same options would give other meshes on another machine), or
 // for the sequential path (the flat-tetrahedron fallback). One thread of the
-// parallel refinement is deterministic and refines in about half the
-// sequential one's time, for 40 percent more memory
-// (bench/bench_one_thread.sh). GEOTET_CGAL_TAG=parallel or sequential
-// overrides it on one thread, for benchmarks.
+// parallel refinement is deterministic and refines in 0.5 to 0.7 of the
+// sequential one's time, for a fifth to a half more memory
+// (bench/results/scale-2026-12-21-d2dfd42.md: RING A1 at 2.6M tetrahedra and
+// four models at default sizes). GEOTET_CGAL_TAG=parallel or sequential
+// overrides it on one thread, for benchmarks (other values are ignored).
 bool parallel_refinement(const MeshOptions& options);
 
 // Fills result.mesh, result.phases and the counts.

@@ -50,23 +50,19 @@ template <std::size_t N>
 void sort_by_corners(std::vector<std::array<std::uint32_t, N>>& elements, std::vector<int>& refs,
                      std::size_t vertices) {
   using Element = std::array<std::uint32_t, N>;
-  const auto corners = [](Element e) {
-    std::sort(e.begin(), e.end());
-    return e;
-  };
+  std::vector<Element> corners(elements);  // each element's corners, sorted: the smallest first
+  for (Element& e : corners) std::sort(e.begin(), e.end());
   std::vector<std::uint32_t> start(vertices + 1, 0);
-  for (const Element& e : elements) ++start[*std::min_element(e.begin(), e.end()) + 1];
+  for (const Element& e : corners) ++start[e[0] + 1];
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<std::uint32_t> order(elements.size());
   {
     std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-    for (std::uint32_t i = 0; i < elements.size(); ++i)
-      order[next[*std::min_element(elements[i].begin(), elements[i].end())]++] = i;
+    for (std::uint32_t i = 0; i < elements.size(); ++i) order[next[corners[i][0]]++] = i;
   }
   for (std::size_t v = 0; v < vertices; ++v)
-    std::sort(order.begin() + start[v], order.begin() + start[v + 1], [&](std::uint32_t a, std::uint32_t b) {
-      return std::pair(corners(elements[a]), a) < std::pair(corners(elements[b]), b);
-    });
+    std::sort(order.begin() + start[v], order.begin() + start[v + 1],
+              [&](std::uint32_t a, std::uint32_t b) { return std::pair(corners[a], a) < std::pair(corners[b], b); });
   std::vector<Element> sorted(elements.size());
   std::vector<int> sorted_refs(refs.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
