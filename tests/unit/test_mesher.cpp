@@ -671,6 +671,15 @@ void add_fan(TetMesh& m, std::uint32_t a, std::uint32_t b, std::uint32_t first, 
   }
 }
 
+// improve_mesh on a copy of `raw` with at most `threads` threads.
+std::pair<TetMesh, ImproveReport> improve_on_threads(const TetMesh& raw, const SurfaceIndex& index,
+                                                     const ImproveOptions& io, int threads) {
+  tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  TetMesh m = raw;
+  const ImproveReport r = improve_mesh(m, &index, io);
+  return {std::move(m), r};
+}
+
 }  // namespace
 
 TEST(MeshImprove, DihedralAngleOfRegularFlatAndInvertedTetrahedra) {
@@ -752,12 +761,7 @@ TEST(MeshImprove, BulkStageRaisesTheRadiusRatioAndKeepsTheModel) {
   ImproveOptions io;
   io.smoothing_sweeps = 2;
   io.max_passes = 0;  // the bulk stage alone
-  auto improve_with_threads = [&](int threads) {
-    tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    TetMesh m = raw;
-    const ImproveReport r = improve_mesh(m, &index, io);
-    return std::pair{m, r};
-  };
+  auto improve_with_threads = [&](int threads) { return improve_on_threads(raw, index, io, threads); };
   const auto [improved, r] = improve_with_threads(1);
   const auto before = radius_ratios(raw), after = radius_ratios(improved);
   std::cout << "[ bulk     ] split cube, " << raw.tetrahedra.size() << " tetrahedra: radius ratio p5 " << before[0]
@@ -779,6 +783,48 @@ TEST(MeshImprove, BulkStageRaisesTheRadiusRatioAndKeepsTheModel) {
   const auto [with_two, r2] = improve_with_threads(2);
   EXPECT_EQ(with_two.vertices, improved.vertices);
   EXPECT_EQ(with_two.tetrahedra, improved.tetrahedra);
+}
+
+// The bulk's flips in blocks of vertices (here 256 a block, so that a small
+// mesh has several): many flips made inside the blocks, the mesh conforming
+// with its surfaces, curves and strata' volumes, better than before, and the
+// same bytes with one thread and with two.
+TEST(MeshImprove, BulkFlipsInBlocksKeepTheModelAndTheBytes) {
+  const SurfaceComplex complex = split_cube(false);
+  MeshOptions o = quick_options(0.1);
+  o.improve = false;
+  const TetMesh raw = mesh_complex(complex, o).mesh;
+  const SurfaceIndex index(complex);
+  ImproveOptions io;
+  io.smoothing_sweeps = 1;
+  io.max_passes = 0;
+  io.flip_block_vertices = 256;
+  auto improve_with_threads = [&](int threads) { return improve_on_threads(raw, index, io, threads); };
+  const auto [improved, r] = improve_with_threads(2);
+  const std::size_t flips = r.bulk_edge_removals + r.bulk_face_flips;
+  std::cout << "[ bulk     ] split cube, " << raw.vertices.size() << " vertices in blocks of 256: " << flips
+            << " flips, " << r.bulk_block_flips << " in the blocks\n";
+  ASSERT_GT(raw.vertices.size(), 3 * io.flip_block_vertices) << "the test needs many blocks";
+  EXPECT_GT(r.bulk_block_flips, flips / 4);  // small blocks: many borders
+  EXPECT_LT(r.bulk_block_flips, flips);      // some lie across the blocks' borders
+  EXPECT_EQ(improved.triangles, raw.triangles);
+  EXPECT_EQ(improved.edges, raw.edges);
+  EXPECT_EQ(conformity_faults(improved), 0u);
+  for (const auto& [ref, volume] : volumes_by_ref(raw))
+    EXPECT_NEAR(volumes_by_ref(improved)[ref], volume, 1e-12 * volume) << ref;
+  const auto p5 = [](const TetMesh& m) {
+    std::vector<double> q;
+    for (const Tetrahedron& t : m.tetrahedra)
+      q.push_back(tet_radius_ratio(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]));
+    std::nth_element(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(q.size() / 20), q.end());
+    return q[q.size() / 20];
+  };
+  EXPECT_GT(p5(improved), p5(raw) + 0.02);
+  const auto [with_one, r1] = improve_with_threads(1);
+  EXPECT_EQ(r1.bulk_block_flips, r.bulk_block_flips);
+  EXPECT_EQ(with_one.vertices, improved.vertices);
+  EXPECT_EQ(with_one.tetrahedra, improved.tetrahedra);
+  EXPECT_EQ(with_one.tetrahedron_refs, improved.tetrahedron_refs);
 }
 
 // A flat tetrahedron on a planar surface, as CGAL's parallel mesher leaves

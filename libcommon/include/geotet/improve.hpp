@@ -5,7 +5,8 @@
 // smoothing, each vertex moved towards its optimal-Delaunay (ODT) point
 // within its freedom (below) where its star's mean radius ratio rises and its
 // worst does not fall; vertices that share no tetrahedron move together, in
-// parallel, with the same result on any number of threads.
+// parallel, and the flips run in parallel in blocks of consecutive vertices,
+// with the same result on any number of threads.
 //
 // Then sliver removal: CGAL 5.5's perturber
 // and exuder leave tetrahedra with dihedral angles of 1 to 4 degrees (facts.md),
@@ -29,6 +30,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 
 #include "geotet/progress.hpp"
@@ -60,6 +62,12 @@ struct ImproveOptions {
   // lower a star's worst radius ratio (improve.cpp, kBulkFloor): with the
   // default grading, layercake's median 0.843 in two, 0.851 in three.
   int smoothing_sweeps = 3;
+  // Vertices per block of the bulk's parallel flips (improve.cpp,
+  // flip_for_bulk); a mesh with no more vertices flips on one thread. The
+  // blocks decide which flips are made, not the threads. On RING A1 at cell
+  // size 160, 149k vertices, one sweep's flips left to one thread: 8192 31
+  // percent, 16384 20, 32768 10. Tests set it small to reach the blocks.
+  std::uint32_t flip_block_vertices = 32768;
   // Set from outside (a time limit): improve_mesh throws ImproveStopped
   // between two operations, the mesh half improved; may be null.
   const std::atomic<bool>* stop = nullptr;
@@ -78,6 +86,7 @@ struct ImproveReport {
   std::size_t flat_on_surfaces = 0;
   int passes = 0;
   std::size_t bulk_moves = 0, bulk_edge_removals = 0, bulk_face_flips = 0;
+  std::size_t bulk_block_flips = 0;  // of the bulk's flips, those made in the parallel blocks
   int bulk_sweeps = 0;
   // Wall seconds of the steps, for -v and bench/: the setup (adjacency,
   // vertex freedoms), the bulk's flips and its smoothing, the sliver passes.

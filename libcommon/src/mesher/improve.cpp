@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -572,25 +573,52 @@ class Improver {
 
   // ---- The bulk: radius ratio raised everywhere, not only at slivers. ----
 
-  // Vertices in classes that share no tetrahedron (greedy, in vertex order):
-  // the vertices of one class can move at the same time, each seeing the
-  // others fixed, so that the result does not depend on the thread count.
-  std::vector<std::vector<std::uint32_t>> independent_classes() const {
+  // Vertices in classes that share no tetrahedron: the vertices of one class
+  // can move at the same time, each seeing the others fixed, so that the
+  // result does not depend on the thread count. The first sweep colours
+  // them greedily, in vertex order; the later ones keep those colours and
+  // recolour, in vertex order, only the vertices the flips in between gave a
+  // neighbour of their colour before them (found in parallel): a serial
+  // greedy colouring took a fifth of the smoothing on two threads.
+  std::vector<std::vector<std::uint32_t>> independent_classes() {
     const std::size_t n = points_.size();
-    std::vector<std::uint32_t> colour(n, ~0u);
-    std::vector<std::vector<std::uint32_t>> classes;
+    const auto smooths = [&](std::uint32_t v) {
+      return !removed_[v] && freedom_[v] != Freedom::fixed && !incident_[v].empty();
+    };
+    std::vector<std::uint32_t> recolour;
+    if (colour_.size() != n) {
+      colour_.assign(n, kNoColour);
+      for (std::uint32_t v = 0; v < n; ++v)
+        if (smooths(v)) recolour.push_back(v);
+    } else {
+      std::vector<char> clash(n, 0);
+      for_each_vertex(n, [&](std::uint32_t v) {
+        if (colour_[v] == kNoColour) return;
+        for (std::uint32_t t : incident_[v])
+          for (std::uint32_t u : tets_[t])
+            if (u < v && colour_[u] == colour_[v]) {
+              clash[v] = 1;
+              return;
+            }
+      });
+      for (std::uint32_t v = 0; v < n; ++v)
+        if (clash[v]) recolour.push_back(v);
+    }
     std::vector<std::uint32_t> seen;  // by colour: the last vertex that saw it used
-    for (std::uint32_t v = 0; v < n; ++v) {
-      if (removed_[v] || freedom_[v] == Freedom::fixed || incident_[v].empty()) continue;
+    for (std::uint32_t c : colour_)
+      if (c != kNoColour && c >= seen.size()) seen.resize(c + 1, kNoColour);
+    for (std::uint32_t v : recolour) {
       for (std::uint32_t t : incident_[v])
         for (std::uint32_t u : tets_[t])
-          if (u != v && colour[u] != ~0u) seen[colour[u]] = v;
+          if (u != v && colour_[u] != kNoColour) seen[colour_[u]] = v;
       std::uint32_t c = 0;
       while (c < seen.size() && seen[c] == v) ++c;
-      if (c == seen.size()) seen.push_back(~0u), classes.emplace_back();
-      colour[v] = c;
-      classes[c].push_back(v);
+      if (c == seen.size()) seen.push_back(kNoColour);
+      colour_[v] = c;
     }
+    std::vector<std::vector<std::uint32_t>> classes(seen.size());
+    for (std::uint32_t v = 0; v < n; ++v)
+      if (colour_[v] != kNoColour) classes[colour_[v]].push_back(v);
     return classes;
   }
 
@@ -702,29 +730,147 @@ class Improver {
   }
 
   // Flips (edge removals, 2-3 face flips) that raise the worst radius ratio
-  // of the tetrahedra they replace, on every tetrahedron below the bound.
+  // of the tetrahedra they replace, on every tetrahedron below the bound,
+  // worst first. Most run in parallel, in blocks of consecutive vertices (a
+  // region of space: the vertices are in Hilbert order): a block flips a
+  // tetrahedron only when every tetrahedron at its vertices has all its
+  // vertices in the block, so that the blocks change disjoint parts of the
+  // mesh, each into its own tetrahedron slots. A second round of blocks,
+  // shifted by half a block, takes most of what lay across the first round's
+  // borders; the rest is flipped on one thread. The blocks depend on the
+  // vertex count alone: the same flips with any number of threads.
   std::size_t flip_for_bulk(double bound, ImproveReport& report) {
     bulk_mode_ = true;
     std::fill(quality_.begin(), quality_.end(), kUnknown);
     cache_qualities();  // in parallel: serially, the scan was a third of a later sweep's flips
-    std::vector<std::pair<double, std::uint32_t>> poor;
+    const double below = kBulkScale * bound;
+    std::vector<PoorTet> poor;
     for (std::uint32_t t = 0; t < tets_.size(); ++t)
-      if (alive_[t] && quality_[t] < kBulkScale * bound) poor.emplace_back(quality_[t], t);
-    std::sort(poor.begin(), poor.end());
+      if (alive_[t] && quality_[t] < below) poor.push_back({quality_[t], t, tets_[t]});
+    std::sort(poor.begin(), poor.end(), [](const PoorTet& x, const PoorTet& y) {
+      return x.quality != y.quality ? x.quality < y.quality : x.t < y.t;
+    });
+    std::vector<char> handled(poor.size(), 0);
     std::size_t flips = 0;
+    const auto count = [&](FlipCounts c) {
+      flips += c.edge_removals + c.face_flips;
+      report.bulk_edge_removals += c.edge_removals, report.bulk_face_flips += c.face_flips;
+    };
+    const std::uint32_t block_size = std::max<std::uint32_t>(2, options_.flip_block_vertices);
+    if (points_.size() > block_size) {
+      count(flip_in_blocks(poor, handled, below, block_size, 0));
+      count(flip_in_blocks(poor, handled, below, block_size, block_size / 2));
+      report.bulk_block_flips += flips;
+    }
     for (std::size_t i = 0; i < poor.size(); ++i) {
-      const std::uint32_t t = poor[i].second;
+      if (handled[i]) continue;
       check_stop();
       publish("bulk flips", i, poor.size());
-      if (!alive_[t] || quality(t) >= kBulkScale * bound) continue;
-      if (try_edge_removals(t))
-        ++flips, ++report.bulk_edge_removals;
-      else if (try_face_flips(t))
-        ++flips, ++report.bulk_face_flips;
+      const FlipCounts c = flip_poor(poor[i], below);
+      count(c);
     }
     bulk_mode_ = false;
     std::fill(quality_.begin(), quality_.end(), kUnknown);
     return flips;
+  }
+
+  struct PoorTet {
+    double quality;
+    std::uint32_t t;
+    Tetrahedron corners;  // a slot may hold a new tetrahedron by the time it is tried
+  };
+  struct FlipCounts {
+    std::size_t edge_removals = 0, face_flips = 0;
+  };
+  // One tetrahedron of the poor list, if it is still there and poor.
+  FlipCounts flip_poor(const PoorTet& p, double below) {
+    FlipCounts c;
+    if (!alive_[p.t] || tets_[p.t] != p.corners || quality(p.t) >= below) return c;
+    if (try_edge_removals(p.t))
+      ++c.edge_removals;
+    else if (try_face_flips(p.t))
+      ++c.face_flips;
+    return c;
+  }
+
+  // The tetrahedron slots a block writes into: those of the tetrahedra it
+  // removed, then a range reserved for it.
+  struct FlipBlock {
+    std::vector<std::size_t> poor;  // its entries of the poor list, worst first
+    std::vector<std::uint32_t> free;
+    std::uint32_t next = 0, end = 0;
+    bool short_of_slots = false;
+  };
+
+  // One round of blocks (vertex v in block (v + shift) / size).
+  FlipCounts flip_in_blocks(const std::vector<PoorTet>& poor, std::vector<char>& handled, double below,
+                            std::uint32_t size, std::uint32_t shift) {
+    const auto block_of = [&](std::uint32_t v) { return (v + shift) / size; };
+    std::vector<FlipBlock> blocks(block_of(static_cast<std::uint32_t>(points_.size() - 1)) + 1);
+    for (std::size_t i = 0; i < poor.size(); ++i) {
+      if (handled[i]) continue;
+      const Tetrahedron& k = poor[i].corners;
+      const std::uint32_t b = block_of(k[0]);
+      if (block_of(k[1]) == b && block_of(k[2]) == b && block_of(k[3]) == b) blocks[b].poor.push_back(i);
+    }
+    // Slots for what the flips add beyond what they remove (an edge removal
+    // of 5, 6 or 7 tetrahedra adds 1 to 3 more, a 2-3 flip 1); a block short
+    // of them leaves the rest to the next round.
+    auto slot = static_cast<std::uint32_t>(tets_.size());
+    for (FlipBlock& block : blocks) {
+      block.next = slot;
+      slot += static_cast<std::uint32_t>(block.poor.size() / 2 + 64);
+      block.end = slot;
+    }
+    tets_.resize(slot), refs_.resize(slot, 0), alive_.resize(slot, 0), quality_.resize(slot, kUnknown);
+    std::atomic<std::size_t> done{0};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t b = r.begin(); b != r.end(); ++b) {
+                          FlipBlock& block = blocks[b];
+                          const BlockScope scope(&block);
+                          for (std::size_t i : block.poor) {
+                            check_stop();
+                            const PoorTet& p = poor[i];
+                            if (!alive_[p.t] || tets_[p.t] != p.corners) {
+                              handled[i] = 1;
+                              continue;
+                            }
+                            if (!neighbourhood_in_block(p.t, block_of)) continue;
+                            block.short_of_slots = false;
+                            const FlipCounts c = flip_poor(p, below);
+                            if (c.edge_removals + c.face_flips > 0 || !block.short_of_slots) handled[i] = 1;
+                            block_counts_.local().edge_removals += c.edge_removals;
+                            block_counts_.local().face_flips += c.face_flips;
+                          }
+                          publish("bulk flips", done += block.poor.size(), poor.size());
+                        }
+                      });
+    FlipCounts all;
+    block_counts_.combine_each([&](FlipCounts& c) {
+      all.edge_removals += c.edge_removals, all.face_flips += c.face_flips;
+      c = FlipCounts{};
+    });
+    return all;
+  }
+
+  // The thread's block while one is flipped (ImproveStopped may leave it).
+  struct BlockScope {
+    explicit BlockScope(FlipBlock* block) { block_ = block; }
+    ~BlockScope() { block_ = nullptr; }
+    BlockScope(const BlockScope&) = delete;
+    BlockScope& operator=(const BlockScope&) = delete;
+  };
+
+  // Whether every tetrahedron at t's vertices has all its vertices in t's block.
+  template <class BlockOf>
+  bool neighbourhood_in_block(std::uint32_t t, const BlockOf& block_of) const {
+    const std::uint32_t b = block_of(tets_[t][0]);
+    for (std::uint32_t v : tets_[t])
+      for (std::uint32_t u : incident_[v])
+        for (std::uint32_t w : tets_[u])
+          if (block_of(w) != b) return false;
+    return true;
   }
 
   void check_stop() const {
@@ -778,14 +924,28 @@ class Improver {
       auto& list = incident_[v];
       list.erase(std::find(list.begin(), list.end(), t));
     }
+    if (block_) block_->free.push_back(t);
   }
   void add_tet(const Tetrahedron& k, int ref) {
-    const auto t = static_cast<std::uint32_t>(tets_.size());
-    tets_.push_back(k);
-    refs_.push_back(ref);
-    alive_.push_back(1);
-    quality_.push_back(kUnknown);
+    std::uint32_t t = 0;
+    if (block_ && !block_->free.empty()) {
+      t = block_->free.back();
+      block_->free.pop_back();
+    } else if (block_) {
+      t = block_->next++;
+    } else {
+      t = static_cast<std::uint32_t>(tets_.size());
+      tets_.emplace_back(), refs_.emplace_back(), alive_.emplace_back(), quality_.emplace_back();
+    }
+    tets_[t] = k, refs_[t] = ref, alive_[t] = 1, quality_[t] = kUnknown;
     for (std::uint32_t v : k) incident_[v].push_back(t);
+  }
+  // Whether a change that removes `removed` tetrahedra and adds `added` finds
+  // slots for them (always, but in a block of the parallel flips).
+  bool room_for(std::size_t added, std::size_t removed) const {
+    if (!block_ || block_->free.size() + removed + (block_->end - block_->next) >= added) return true;
+    block_->short_of_slots = true;
+    return false;
   }
 
   double orient(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) const {
@@ -949,7 +1109,7 @@ class Improver {
           if (q > best[i][j]) best[i][j] = q, split[i][j] = k;
         }
       }
-    if (!(best[0][n - 1] > before + kMinGain) || best[0][n - 1] <= 0) return false;
+    if (!(best[0][n - 1] > before + kMinGain) || best[0][n - 1] <= 0 || !room_for(2 * (n - 2), n)) return false;
     for (std::uint32_t t : around) remove_tet(t);
     if (flat != n) move_surface_diagonal(a, b, flat_pair[0], flat_pair[1]);
     std::vector<std::pair<std::size_t, std::size_t>> stack{{0, n - 1}};
@@ -1018,7 +1178,7 @@ class Improver {
     for (const Tetrahedron& k : made)
       after = std::min(after, shape_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]));
     const double before = std::min(quality(t), quality(other));
-    if (!(after > before + kMinGain) || after <= 0) return false;
+    if (!(after > before + kMinGain) || after <= 0 || !room_for(3, 2)) return false;
     const int ref = refs_[t];
     remove_tet(t);
     remove_tet(other);
@@ -1172,6 +1332,11 @@ class Improver {
   detail::FlatMap<FaceKey, std::size_t, FaceHash> surface_faces_{kNoFace};  // -> index in mesh_.triangles
   std::size_t surface_diagonals_ = 0;                                       // flat tetrahedra taken off a surface
   bool bulk_mode_ = false;  // shape_angle is the radius ratio (scaled), for the bulk's flips
+  // The block of the parallel flips this thread works on, if any.
+  static inline thread_local FlipBlock* block_ = nullptr;
+  static constexpr std::uint32_t kNoColour = ~0u;
+  std::vector<std::uint32_t> colour_;  // the bulk smoothing's class of each vertex, or kNoColour
+  tbb::enumerable_thread_specific<FlipCounts> block_counts_;
   // The bulk smoothing's values of each tetrahedron where its vertices are,
   // kept through the moves of a sweep, so that judging a star before a move
   // costs nothing (each slot written only from the task of one of its

@@ -362,8 +362,9 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       if (note) {
         note("improve: " + phase.outcome);
         note("improve steps: setup " + format_fixed(r.setup_seconds, 2) + " s, bulk flips " +
-             format_fixed(r.bulk_flip_seconds, 2) + " s, smoothing " + format_fixed(r.smoothing_seconds, 2) +
-             " s, sliver passes " + format_fixed(r.sliver_seconds, 2) + " s");
+             format_fixed(r.bulk_flip_seconds, 2) + " s (" + std::to_string(r.bulk_edge_removals + r.bulk_face_flips) +
+             " flips, " + std::to_string(r.bulk_block_flips) + " in parallel blocks), smoothing " +
+             format_fixed(r.smoothing_seconds, 2) + " s, sliver passes " + format_fixed(r.sliver_seconds, 2) + " s");
       }
       result.phases.push_back(std::move(phase));
     }
