@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "epick.hpp"
+#include "geotet/geometry.hpp"
 
 namespace geotet {
 
@@ -26,6 +27,12 @@ namespace geotet {
 //   vertices: the sliver removal's and the fidelity check's queries) tests
 //   boxes with a sphere of radius 0, where Epick's static filter gives up and
 //   every test runs in intervals. A point and a box need no arithmetic.
+// - A closest-point query projects the query on every triangle of the boxes
+//   it reaches: Epick does it through the triangle's plane and exact
+//   side-of-edge predicates (30 percent of the fidelity check on RING A5,
+//   12 percent less with this); here by the triangle's Voronoi regions in
+//   doubles (Ericson, Real-Time Collision Detection, 5.1.5), within
+//   rounding of Epick's point.
 struct SearchKernel : Kernel {
   struct Do_intersect_3 : Kernel::Do_intersect_3 {
     using Kernel::Do_intersect_3::operator();
@@ -82,6 +89,16 @@ struct SearchKernel : Kernel {
     bool operator()(const CGAL::Bbox_3& box, const Kernel::Sphere_3& sphere) const { return (*this)(sphere, box); }
   };
   Do_intersect_3 do_intersect_3_object() const { return {}; }
+
+  struct Construct_projected_point_3 : Kernel::Construct_projected_point_3 {
+    using Kernel::Construct_projected_point_3::operator();
+    Kernel::Point_3 operator()(const Kernel::Triangle_3& t, const Kernel::Point_3& p) const {
+      const auto point = [](const Kernel::Point_3& q) { return Point{q.x(), q.y(), q.z()}; };
+      const Point c = closest_point_on_triangle(point(p), point(t[0]), point(t[1]), point(t[2])).point;
+      return {c[0], c[1], c[2]};
+    }
+  };
+  Construct_projected_point_3 construct_projected_point_3_object() const { return {}; }
 };
 
 }  // namespace geotet

@@ -4,6 +4,7 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,12 +23,79 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<SearchKernel, Primitive>>;
 
 }  // namespace
 
+constexpr std::uint32_t kLeftOut = ~0u;
+// Closest-point queries run on a copy of the triangles with the long ones cut
+// into pieces no longer than this many times the median longest edge (or a
+// hundredth of the model's diagonal, if larger). A modeller's surfaces have
+// triangles spanning half the model (RING A5: 1 percent over half its
+// diagonal), whose boxes hold every point near them: a query on a surface
+// tested about 540 boxes there. The pieces cover their triangle exactly, so
+// the distances stay the same up to rounding; rays keep the whole triangles
+// (a piece's edge inside a triangle would count as a hit on an edge).
+constexpr double kPieceOfMedian = 2;
+constexpr double kPieceOfDiagonal = 0.01;
+
 struct TriangleSearch::Impl {
   std::vector<Triangle3> triangles;     // the non-degenerate ones
   std::vector<std::uint32_t> original;  // their index in the caller's list
+  std::vector<std::uint32_t> kept;      // by the caller's index: the index in `triangles`, or kLeftOut
   std::vector<Triangle> indices;
   const std::vector<Point>* vertices;
   Tree tree;
+  // The pieces for closest points, with their triangle's index in `triangles`
+  // (empty when no triangle was cut: `tree` serves), and each triangle's first piece.
+  std::vector<Triangle3> pieces;
+  std::vector<std::uint32_t> piece_of;
+  std::vector<std::uint32_t> first_piece;
+  Tree piece_tree;
+
+  void cut_long_triangles() {
+    if (triangles.empty()) return;
+    std::vector<double> longest(triangles.size());
+    CGAL::Bbox_3 box;
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      const Triangle3& t = triangles[i];
+      longest[i] = std::max(
+          {CGAL::squared_distance(t[0], t[1]), CGAL::squared_distance(t[1], t[2]), CGAL::squared_distance(t[2], t[0])});
+      box += t.bbox();
+    }
+    std::vector<double> sorted = longest;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                      CGAL::square(box.zmax() - box.zmin()));
+    const double bound = std::max(kPieceOfMedian * std::sqrt(sorted[sorted.size() / 2]), kPieceOfDiagonal * diagonal);
+    const double squared_bound = bound * bound;
+    if (*std::max_element(longest.begin(), longest.end()) <= squared_bound) return;
+    first_piece.resize(triangles.size() + 1);
+    std::vector<Triangle3> stack;
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      first_piece[i] = static_cast<std::uint32_t>(pieces.size());
+      stack.assign(1, triangles[i]);
+      while (!stack.empty()) {
+        const Triangle3 t = stack.back();
+        stack.pop_back();
+        // Halve the longest edge, (a, b), at its midpoint.
+        int a = 0;
+        double most = 0;
+        for (int k = 0; k < 3; ++k) {
+          const double d = CGAL::squared_distance(t[k], t[(k + 1) % 3]);
+          if (d > most) most = d, a = k;
+        }
+        if (most <= squared_bound) {
+          if (!t.is_degenerate()) pieces.push_back(t), piece_of.push_back(static_cast<std::uint32_t>(i));
+          continue;
+        }
+        const Kernel::Point_3 &pa = t[a], &pb = t[(a + 1) % 3], &pc = t[(a + 2) % 3];
+        const Kernel::Point_3 m = CGAL::midpoint(pa, pb);
+        stack.emplace_back(pa, m, pc);
+        stack.emplace_back(m, pb, pc);
+      }
+    }
+    first_piece.back() = static_cast<std::uint32_t>(pieces.size());
+    piece_tree.insert(pieces.begin(), pieces.end());
+    piece_tree.build();
+    piece_tree.accelerate_distance_queries();
+  }
 };
 
 TriangleSearch::TriangleSearch(const std::vector<Point>& vertices, const std::vector<Triangle>& triangles)
@@ -35,18 +103,21 @@ TriangleSearch::TriangleSearch(const std::vector<Point>& vertices, const std::ve
   impl_->vertices = &vertices;
   impl_->indices = triangles;
   impl_->triangles.reserve(triangles.size());
+  impl_->kept.assign(triangles.size(), kLeftOut);
   // Degenerate triangles break the tree's distance queries; they are left out
   // (the validator reports them).
   for (std::uint32_t i = 0; i < triangles.size(); ++i) {
     const Triangle& t = triangles[i];
     Triangle3 tri(to_cgal(vertices[t[0]]), to_cgal(vertices[t[1]]), to_cgal(vertices[t[2]]));
     if (tri.is_degenerate()) continue;
+    impl_->kept[i] = static_cast<std::uint32_t>(impl_->triangles.size());
     impl_->triangles.push_back(tri);
     impl_->original.push_back(i);
   }
   impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
   impl_->tree.build();
-  if (!impl_->triangles.empty()) impl_->tree.accelerate_distance_queries();
+  impl_->cut_long_triangles();
+  if (!impl_->triangles.empty() && impl_->pieces.empty()) impl_->tree.accelerate_distance_queries();
 }
 
 TriangleSearch::~TriangleSearch() = default;
@@ -54,8 +125,29 @@ TriangleSearch::~TriangleSearch() = default;
 bool TriangleSearch::empty() const { return impl_->triangles.empty(); }
 
 ClosestTriangle TriangleSearch::closest(const Point& query) const {
-  const auto result = impl_->tree.closest_point_and_primitive(to_cgal(query));
-  const std::uint32_t index = impl_->original[static_cast<std::size_t>(result.second - impl_->triangles.begin())];
+  if (impl_->pieces.empty()) return found(query, impl_->tree.closest_point_and_primitive(to_cgal(query)));
+  return found(query, impl_->piece_tree.closest_point_and_primitive(to_cgal(query)));
+}
+
+ClosestTriangle TriangleSearch::closest(const Point& query, const ClosestTriangle& hint) const {
+  const std::uint32_t kept = hint.triangle < impl_->kept.size() ? impl_->kept[hint.triangle] : kLeftOut;
+  if (kept == kLeftOut) return closest(query);
+  // The hint lies on its triangle, and so within the distance to the
+  // query of every piece's answer: any piece of it starts the search.
+  const bool cut = !impl_->pieces.empty();
+  const Tree::Point_and_primitive_id start(
+      to_cgal(hint.point), cut ? impl_->pieces.begin() + impl_->first_piece[kept] : impl_->triangles.begin() + kept);
+  return found(query, (cut ? impl_->piece_tree : impl_->tree).closest_point_and_primitive(to_cgal(query), start));
+}
+
+template <class Result>
+ClosestTriangle TriangleSearch::found(const Point& query, const Result& result) const {
+  std::size_t kept = 0;
+  if (impl_->pieces.empty())
+    kept = static_cast<std::size_t>(result.second - impl_->triangles.begin());
+  else
+    kept = impl_->piece_of[static_cast<std::size_t>(result.second - impl_->pieces.begin())];
+  const std::uint32_t index = impl_->original[kept];
   const Point p{result.first.x(), result.first.y(), result.first.z()};
   const Point d = p - query;
   return {index, p, dot(d, d)};

@@ -3,8 +3,13 @@
 // ray's box test never a false no.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
+#include "geotet/geometry.hpp"
+#include "geotet/spatial.hpp"
 #include "search_kernel.hpp"
 
 namespace geotet {
@@ -110,6 +115,74 @@ TEST(SearchKernel, PointBoxTestIsEpicks) {
   // A sphere with a radius is Epick's own test.
   const Kernel::Sphere_3 ball(P(2, 0, 0), 1.0001);
   EXPECT_EQ(ours(ball, CGAL::Bbox_3(0, 0, 0, 1, 1, 1)), epick(ball, CGAL::Bbox_3(0, 0, 0, 1, 1, 1)));
+}
+
+TEST(SearchKernel, ProjectionOnATriangleIsEpicksWithinRounding) {
+  std::mt19937 random(29);
+  std::uniform_real_distribution<double> coordinate(-1, 1);
+  const SearchKernel::Construct_projected_point_3 ours;
+  const Kernel::Construct_projected_point_3 epick;
+  int tried = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double shift = i % 2 ? 0 : 4.5e6;  // UTM-like coordinates too
+    const auto point = [&](double scale) {
+      return P(shift + scale * coordinate(random), shift + scale * coordinate(random),
+               shift + scale * coordinate(random));
+    };
+    // Needles and slivers as well as fat triangles.
+    const P a = point(1), b = i % 5 == 0 ? P(a.x() + 1e-3, a.y() + 2, a.z()) : point(1), c = point(1);
+    const Kernel::Triangle_3 t(a, b, c);
+    if (t.is_degenerate()) continue;
+    const P q = point(3);
+    const double expected = std::sqrt(CGAL::squared_distance(q, epick(t, q)));
+    const double got = std::sqrt(CGAL::squared_distance(q, ours(t, q)));
+    ASSERT_NEAR(got, expected, 1e-9 * (1 + shift)) << "point " << q << ", triangle " << t;
+    ASSERT_NEAR(std::sqrt(CGAL::squared_distance(ours(t, q), t)), 0, 1e-9 * (1 + shift));  // on the triangle
+    ++tried;
+  }
+  EXPECT_GT(tried, 90000);
+}
+
+// A surface of small triangles with a few spanning the whole model (as a
+// modeller's exports have): the search, which cuts the long ones for its
+// closest-point queries, answers the closest distance that every triangle
+// tried in turn gives, and names a triangle at that distance; with a hint too.
+TEST(TriangleSearch, LongTrianglesGiveTheClosestPointOfEveryTriangleTried) {
+  std::vector<Point> vertices;
+  std::vector<Triangle> triangles;
+  const auto grid_vertex = [&](int x, int y) { return static_cast<std::uint32_t>(y * 21 + x); };
+  for (int y = 0; y <= 20; ++y)
+    for (int x = 0; x <= 20; ++x) vertices.push_back({x * 1.0, y * 1.0, 0.05 * std::sin(x + 2.0 * y)});
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x) {
+      triangles.push_back({grid_vertex(x, y), grid_vertex(x + 1, y), grid_vertex(x + 1, y + 1)});
+      triangles.push_back({grid_vertex(x, y), grid_vertex(x + 1, y + 1), grid_vertex(x, y + 1)});
+    }
+  // Long triangles above the grid, from one side to the other.
+  const auto base = static_cast<std::uint32_t>(vertices.size());
+  vertices.insert(vertices.end(),
+                  {{-50, 10, 3}, {70, 10.5, 3.2}, {10, 11, 2.9}, {10, -60, 5}, {10.2, 80, 5.1}, {9, 10, 6}});
+  triangles.push_back({base, base + 1, base + 2});
+  triangles.push_back({base + 3, base + 4, base + 5});
+  const TriangleSearch search(vertices, triangles);
+  std::mt19937 random(31);
+  std::uniform_real_distribution<double> along(-5, 25), up(-2, 8);
+  for (int i = 0; i < 3000; ++i) {
+    const Point q{along(random), along(random), up(random)};
+    double best = std::numeric_limits<double>::infinity();
+    for (const Triangle& t : triangles)
+      best =
+          std::min(best, closest_point_on_triangle(q, vertices[t[0]], vertices[t[1]], vertices[t[2]]).squared_distance);
+    const ClosestTriangle got = search.closest(q);
+    ASSERT_NEAR(got.squared_distance, best, 1e-9 * (1 + best)) << "query " << q[0] << " " << q[1] << " " << q[2];
+    const Triangle& named = triangles[got.triangle];
+    EXPECT_NEAR(
+        closest_point_on_triangle(q, vertices[named[0]], vertices[named[1]], vertices[named[2]]).squared_distance, best,
+        1e-9 * (1 + best));
+    // From a hint: the closest point of a query nearby.
+    const ClosestTriangle near = search.closest({q[0] + 0.3, q[1] - 0.2, q[2]});
+    EXPECT_NEAR(search.closest(q, near).squared_distance, best, 1e-9 * (1 + best));
+  }
 }
 
 }  // namespace

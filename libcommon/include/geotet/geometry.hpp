@@ -38,8 +38,33 @@ struct ClosestPoint {
   ClosestFeature feature;
 };
 
-// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
-ClosestPoint closest_point_on_triangle(const Point& p, const Point& a, const Point& b, const Point& c);
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection,
+// 5.1.5). Inline: the closest-point trees call it for every triangle they reach.
+inline ClosestPoint closest_point_on_triangle(const Point& p, const Point& a, const Point& b, const Point& c) {
+  auto result = [&p](const Point& q, ClosestFeature f) {
+    const Point d = p - q;
+    return ClosestPoint{q, dot(d, d), f};
+  };
+  const Point ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return result(a, ClosestFeature::vertex0);
+  const Point bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return result(b, ClosestFeature::vertex1);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return result(a + (d1 / (d1 - d3)) * ab, ClosestFeature::edge01);
+  const Point cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return result(c, ClosestFeature::vertex2);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return result(a + (d2 / (d2 - d6)) * ac, ClosestFeature::edge20);
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return result(b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b), ClosestFeature::edge12);
+  const double denom = 1.0 / (va + vb + vc);
+  if (!(denom == denom) || denom == 0) return result(a, ClosestFeature::vertex0);  // degenerate triangle
+  return result(a + (vb * denom) * ab + (vc * denom) * ac, ClosestFeature::face);
+}
 
 // Where segment st crosses the plane of triangle abc (for a segment known to
 // meet the triangle), measured from the end nearer to the plane: the far end

@@ -35,12 +35,19 @@ class TriangleSearch {
 
   bool empty() const;
   ClosestTriangle closest(const Point& query) const;
+  // The same, starting from a point known to lie on a triangle of the list
+  // (an earlier answer near the query): a near start prunes most of the
+  // tree (the default start is the nearest triangle corner, which on a
+  // model's large triangles can be far).
+  ClosestTriangle closest(const Point& query, const ClosestTriangle& hint) const;
   // The first triangle hit by the ray from `origin` through `through`, skipping
   // triangles for which skip(index) is true. nullopt when nothing is hit.
   std::optional<RayHit> first_hit(const Point& origin, const Point& through,
                                   const std::function<bool(std::uint32_t)>& skip = {}) const;
 
  private:
+  template <class Result>
+  ClosestTriangle found(const Point& query, const Result& result) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
