@@ -1,8 +1,12 @@
 #include "geotet/spatial.hpp"
 
+#include <CGAL/AABB_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+
+#include <boost/iterator/counting_iterator.hpp>
+#include <boost/property_map/property_map.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +25,40 @@ using Iterator = std::vector<Triangle3>::const_iterator;
 using Primitive = CGAL::AABB_triangle_primitive<SearchKernel, Iterator>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<SearchKernel, Primitive>>;
 
+// The rays' tree where long triangles were cut: a primitive per piece, with
+// the piece's box (widened a little, so that the boxes cover the triangle
+// although the cut points are rounded) and the whole triangle as its datum,
+// so that every hit is decided on the whole triangle, exactly.
+struct WholeTriangleMap {
+  using key_type = std::uint32_t;
+  using value_type = Triangle3;
+  using reference = const Triangle3&;
+  using category = boost::readable_property_map_tag;
+  const std::vector<Triangle3>* triangles;
+  const std::vector<std::uint32_t>* piece_of;
+  friend reference get(const WholeTriangleMap& m, key_type piece) { return (*m.triangles)[(*m.piece_of)[piece]]; }
+};
+struct PieceCentreMap {
+  using key_type = std::uint32_t;
+  using value_type = Kernel::Point_3;
+  using reference = const Kernel::Point_3&;
+  using category = boost::readable_property_map_tag;
+  const std::vector<Kernel::Point_3>* centres;
+  friend reference get(const PieceCentreMap& m, key_type piece) { return (*m.centres)[piece]; }
+};
+struct PieceBoxMap {
+  using key_type = std::uint32_t;
+  using value_type = CGAL::Bbox_3;
+  using reference = const CGAL::Bbox_3&;
+  using category = boost::readable_property_map_tag;
+  const std::vector<CGAL::Bbox_3>* boxes = nullptr;
+  friend reference get(const PieceBoxMap& m, key_type piece) { return (*m.boxes)[piece]; }
+};
+using PiecePrimitive =
+    CGAL::AABB_primitive<std::uint32_t, WholeTriangleMap, PieceCentreMap, CGAL::Tag_true, CGAL::Tag_false>;
+using PieceTraits = CGAL::AABB_traits<SearchKernel, PiecePrimitive, PieceBoxMap>;
+using PieceRayTree = CGAL::AABB_tree<PieceTraits>;
+
 }  // namespace
 
 constexpr std::uint32_t kLeftOut = ~0u;
@@ -30,8 +68,10 @@ constexpr std::uint32_t kLeftOut = ~0u;
 // triangles spanning half the model (RING A5: 1 percent over half its
 // diagonal), whose boxes hold every point near them: a query on a surface
 // tested about 540 boxes there. The pieces cover their triangle exactly, so
-// the distances stay the same up to rounding; rays keep the whole triangles
-// (a piece's edge inside a triangle would count as a hit on an edge).
+// the distances stay the same up to rounding. Rays go through the pieces'
+// boxes to the whole triangles (PieceRayTree): a piece's edge inside a
+// triangle would count as a hit on an edge, and a rounded cut point could
+// leave a gap.
 constexpr double kPieceOfMedian = 2;
 constexpr double kPieceOfDiagonal = 0.01;
 
@@ -48,6 +88,9 @@ struct TriangleSearch::Impl {
   std::vector<std::uint32_t> piece_of;
   std::vector<std::uint32_t> first_piece;
   Tree piece_tree;
+  std::vector<Kernel::Point_3> piece_centres;
+  std::vector<CGAL::Bbox_3> piece_boxes;
+  std::unique_ptr<PieceRayTree> ray_tree;  // null when no triangle was cut: `tree` serves
 
   void cut_long_triangles() {
     if (triangles.empty()) return;
@@ -95,6 +138,24 @@ struct TriangleSearch::Impl {
     piece_tree.insert(pieces.begin(), pieces.end());
     piece_tree.build();
     piece_tree.accelerate_distance_queries();
+    // Widened by far more than the rounding of a cut point (half an ulp of
+    // the coordinates) and of the piece's own size.
+    const double scale = std::max({std::abs(box.xmin()), std::abs(box.xmax()), std::abs(box.ymin()),
+                                   std::abs(box.ymax()), std::abs(box.zmin()), std::abs(box.zmax()), diagonal});
+    piece_centres.reserve(pieces.size());
+    piece_boxes.reserve(pieces.size());
+    for (const Triangle3& t : pieces) {
+      piece_centres.push_back(CGAL::centroid(t[0], t[1], t[2]));
+      const CGAL::Bbox_3 b = t.bbox();
+      const double widen = 1e-12 * scale;
+      piece_boxes.emplace_back(b.xmin() - widen, b.ymin() - widen, b.zmin() - widen, b.xmax() + widen, b.ymax() + widen,
+                               b.zmax() + widen);
+    }
+    ray_tree = std::make_unique<PieceRayTree>(PieceTraits(PieceBoxMap{&piece_boxes}));
+    ray_tree->insert(boost::counting_iterator<std::uint32_t>(0),
+                     boost::counting_iterator<std::uint32_t>(static_cast<std::uint32_t>(pieces.size())),
+                     WholeTriangleMap{&triangles, &piece_of}, PieceCentreMap{&piece_centres});
+    ray_tree->build();
   }
 };
 
@@ -156,8 +217,17 @@ ClosestTriangle TriangleSearch::found(const Point& query, const Result& result) 
 std::optional<RayHit> TriangleSearch::first_hit(const Point& origin, const Point& through,
                                                 const std::function<bool(std::uint32_t)>& skip) const {
   const Kernel::Ray_3 ray(to_cgal(origin), to_cgal(through));
-  std::vector<Primitive::Id> hits;
-  impl_->tree.all_intersected_primitives(ray, std::back_inserter(hits));
+  std::vector<std::uint32_t> hits;  // indices in `triangles`
+  if (impl_->ray_tree) {
+    impl_->ray_tree->all_intersected_primitives(ray, std::back_inserter(hits));
+    for (std::uint32_t& h : hits) h = impl_->piece_of[h];
+    std::sort(hits.begin(), hits.end());  // a triangle once, however many of its pieces' boxes the ray meets
+    hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+  } else {
+    std::vector<Primitive::Id> whole;
+    impl_->tree.all_intersected_primitives(ray, std::back_inserter(whole));
+    for (const Primitive::Id& id : whole) hits.push_back(static_cast<std::uint32_t>(id - impl_->triangles.begin()));
+  }
   Point dir = through - origin;
   const double len = norm(dir);
   if (len == 0) return std::nullopt;
@@ -165,8 +235,8 @@ std::optional<RayHit> TriangleSearch::first_hit(const Point& origin, const Point
   std::optional<RayHit> best;
   double second = std::numeric_limits<double>::infinity();
   const auto& V = *impl_->vertices;
-  for (const auto& id : hits) {
-    const std::uint32_t index = impl_->original[static_cast<std::size_t>(id - impl_->triangles.begin())];
+  for (const std::uint32_t kept : hits) {
+    const std::uint32_t index = impl_->original[kept];
     if (skip && skip(index)) continue;
     const Triangle& t = impl_->indices[index];
     const Point &a = V[t[0]], &b = V[t[1]], &c = V[t[2]];

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <vector>
@@ -183,6 +184,34 @@ TEST(TriangleSearch, LongTrianglesGiveTheClosestPointOfEveryTriangleTried) {
     const ClosestTriangle near = search.closest({q[0] + 0.3, q[1] - 0.2, q[2]});
     EXPECT_NEAR(search.closest(q, near).squared_distance, best, 1e-9 * (1 + best));
   }
+  // Rays (which the search sends through the cut pieces' boxes to the whole
+  // triangles): the nearest triangle that Epick says each ray meets.
+  const auto cgal = [&](const Point& p) { return P(p[0], p[1], p[2]); };
+  int hits = 0, long_hits = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Point from{along(random), along(random), up(random)};
+    const Point through{along(random), along(random), up(random)};
+    if (from == through) continue;
+    const Point unit = (1.0 / norm(through - from)) * (through - from);
+    const Kernel::Ray_3 ray(cgal(from), cgal(through));
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Triangle& t : triangles) {
+      const Kernel::Triangle_3 k(cgal(vertices[t[0]]), cgal(vertices[t[1]]), cgal(vertices[t[2]]));
+      if (!CGAL::do_intersect(ray, k)) continue;
+      const auto x = CGAL::intersection(ray, k);
+      if (const P* p = x ? boost::get<P>(&*x) : nullptr)
+        nearest = std::min(nearest, dot(Point{p->x(), p->y(), p->z()} - from, unit));
+    }
+    const std::optional<RayHit> hit = search.first_hit(from, through);
+    ASSERT_EQ(hit.has_value(), std::isfinite(nearest)) << "ray " << i;
+    if (!hit) continue;
+    ++hits;
+    long_hits += hit->triangle >= triangles.size() - 2;
+    EXPECT_NEAR(hit->distance, nearest, 1e-9 * (1 + nearest)) << "ray " << i;
+  }
+  std::cout << "[ rays     ] " << hits << " of 3000 hit, " << long_hits << " first on a long triangle\n";
+  EXPECT_GT(hits, 500);
+  EXPECT_GT(long_hits, 100);  // the long triangles were hit first too
 }
 
 }  // namespace
