@@ -89,9 +89,9 @@ struct MeshOptions {
   bool improve = true;
   ImproveOptions improvement;
 
-  // All cores by default. Two threads are 1.3 to 1.7 times faster than one
-  // (RING A1, A2, A5 at default sizes, and A1 at 2.6M tetrahedra:
-  // bench/results/ring-2026-12-21-adfc83c.md, scale-2026-12-21-d2dfd42.md);
+  // All cores by default. Two threads are 1.2 to 1.7 times faster than one
+  // (RING A5 1.2, A1 1.4 and A2 1.6 at default sizes, A1 at 2.6M tetrahedra
+  // 1.7: bench/results/ring-2026-12-21-cbc0a91.md, scale-2026-12-21-cbc0a91.md);
   // their output differs run to run and CGAL's parallel exuder is skipped. The sliver removal's edge
   // splits took the parallel meshes to the one-thread minimum: 11.9 to 12.0
   // degrees in 10 runs each of the faulted models, layercake, lens and RING
