@@ -128,13 +128,6 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
     for (const Part& part : surface.parts)
       triangles.insert(triangles.end(), part.triangles.begin(), part.triangles.end());
   const TriangleSearch search(centred, triangles);  // leaves degenerate triangles out
-  // Each surface against its own first: its corners' closest points then
-  // start the search against all surfaces (on RING A5 that search was a third
-  // of the check with the default start).
-  std::vector<std::string> surface_notes;
-  std::vector<ClosestTriangle> near_vertex;
-  if (!mesh.triangles.empty())
-    report.surfaces = surface_fidelity(mesh, model, o, diagonal, options, surface_notes, &near_vertex);
   std::vector<double> dist(mesh.vertices.size(), kNaN);
   if (mesh.triangles.empty()) {
     report.notes.push_back(
@@ -153,9 +146,7 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
         if (!listed[v]) listed[v] = 1, surface_vertices.push_back(v);
       }
     auto measure = [&](std::uint32_t v) {
-      const Point p = mesh.vertices[v] - o;
-      const bool near = v < near_vertex.size() && near_vertex[v].triangle != ~0u;
-      dist[v] = std::sqrt((near ? search.closest(p, near_vertex[v]) : search.closest(p)).squared_distance) / diagonal;
+      dist[v] = std::sqrt(search.closest(mesh.vertices[v] - o).squared_distance) / diagonal;
     };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surface_vertices.size(), 256),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -192,7 +183,7 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
     }
   }
 
-  report.notes.insert(report.notes.end(), surface_notes.begin(), surface_notes.end());
+  if (!mesh.triangles.empty()) report.surfaces = surface_fidelity(mesh, model, o, diagonal, options, report.notes);
 
   for (StratumFidelity& s : report.strata) {
     const Subdomain* sub = model.find_subdomain(s.id);

@@ -36,8 +36,7 @@ int model_surface_of(int id, const TetMesh& mesh, const std::map<std::string, st
 
 std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, const Point& o,
                                               double diagonal, const FidelityOptions& options,
-                                              std::vector<std::string>& notes,
-                                              std::vector<ClosestTriangle>* closest_at_vertex) {
+                                              std::vector<std::string>& notes) {
   std::map<std::string, std::uint32_t> by_name;
   for (std::uint32_t s = 0; s < model.surfaces.size(); ++s) by_name.emplace(model.surfaces[s].name, s);
   std::map<int, std::vector<std::uint32_t>> triangles_of;  // by mesh surface id, in file order
@@ -46,15 +45,6 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
 
   std::vector<Point> centred(model.vertices.size());
   for (std::size_t v = 0; v < model.vertices.size(); ++v) centred[v] = model.vertices[v] - o;
-
-  // Where each surface's triangles start among all the model's.
-  std::vector<std::uint32_t> first_triangle(model.surfaces.size() + 1, 0);
-  for (std::size_t s = 0; s < model.surfaces.size(); ++s) {
-    first_triangle[s + 1] = first_triangle[s];
-    for (const Part& part : model.surfaces[s].parts)
-      first_triangle[s + 1] += static_cast<std::uint32_t>(part.triangles.size());
-  }
-  if (closest_at_vertex) closest_at_vertex->assign(mesh.vertices.size(), ClosestTriangle{~0u, {0, 0, 0}, 0});
 
   std::vector<SurfaceFidelity> result;
   std::string unnamed, unknown;  // the surfaces left out, for one note each
@@ -92,8 +82,9 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
     // The midpoint as the triangles compute it: 0.5 * (a + b), and a + b == b + a.
     const auto midpoint = [&](const std::array<std::uint32_t, 2>& e) { return 0.5 * (at(e[0]) + at(e[1])); };
     // Corners first; each edge midpoint and centroid then starts its search
-    // from its first corner's closest point (on RING A5's model, whose box
-    // has triangles far larger than the mesh's, that halved the check).
+    // from its first corner's closest point (RING A5's default mesh: the
+    // check's CPU time 3.0 -> 2.5 s with whole triangles, 1.4 -> 1.3 s with
+    // the long ones cut).
     std::vector<ClosestTriangle> corner_closest(corners.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, corners.size(), 256),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -107,14 +98,8 @@ std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const Surface
       return std::sqrt(search.closest(p, corner_closest[index_of(near)]).squared_distance) / diagonal;
     };
     std::vector<double> corner_distance(corners.size()), edge_distance(edges.size()), centroid(list.size());
-    for (std::size_t i = 0; i < corners.size(); ++i) {
+    for (std::size_t i = 0; i < corners.size(); ++i)
       corner_distance[i] = std::sqrt(corner_closest[i].squared_distance) / diagonal;
-      if (closest_at_vertex && (*closest_at_vertex)[corners[i]].triangle == ~0u) {
-        ClosestTriangle& c = (*closest_at_vertex)[corners[i]];
-        c = corner_closest[i];
-        c.triangle += first_triangle[static_cast<std::size_t>(surface)];
-      }
-    }
     const std::size_t points = edges.size() + list.size();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points, 256), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) {

@@ -81,7 +81,7 @@ struct TriangleSearch::Impl {
   std::vector<std::uint32_t> kept;      // by the caller's index: the index in `triangles`, or kLeftOut
   std::vector<Triangle> indices;
   const std::vector<Point>* vertices;
-  Tree tree;
+  Tree tree;  // the whole triangles, when none was cut
   // The pieces for closest points, with their triangle's index in `triangles`
   // (empty when no triangle was cut: `tree` serves), and each triangle's first piece.
   std::vector<Triangle3> pieces;
@@ -175,10 +175,12 @@ TriangleSearch::TriangleSearch(const std::vector<Point>& vertices, const std::ve
     impl_->triangles.push_back(tri);
     impl_->original.push_back(i);
   }
-  impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
-  impl_->tree.build();
   impl_->cut_long_triangles();
-  if (!impl_->triangles.empty() && impl_->pieces.empty()) impl_->tree.accelerate_distance_queries();
+  if (impl_->pieces.empty() && !impl_->triangles.empty()) {  // else the pieces' trees serve both queries
+    impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
+    impl_->tree.build();
+    impl_->tree.accelerate_distance_queries();
+  }
 }
 
 TriangleSearch::~TriangleSearch() = default;

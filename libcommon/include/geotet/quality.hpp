@@ -17,7 +17,6 @@
 
 #include "geotet/model.hpp"
 #include "geotet/progress.hpp"
-#include "geotet/spatial.hpp"
 #include "geotet/tet_mesh.hpp"
 
 namespace geotet {
@@ -171,14 +170,9 @@ FidelityReport check_fidelity(const TetMesh& mesh, const SurfaceComplex& model, 
 // names); one without a name or with a name the model lacks is left out,
 // with a note.
 // `centre`: the model's box centre, around which distances are measured (UTM coordinates keep their digits).
-// `closest_at_vertex`, if given, gets for each vertex of a measured mesh
-// triangle its closest point on the model (centred) with the triangle's
-// index among all the model's triangles, surface by surface, part by part;
-// ~0u where none was measured.
 std::vector<SurfaceFidelity> surface_fidelity(const TetMesh& mesh, const SurfaceComplex& model, const Point& centre,
                                               double diagonal, const FidelityOptions& options,
-                                              std::vector<std::string>& notes,
-                                              std::vector<ClosestTriangle>* closest_at_vertex = nullptr);
+                                              std::vector<std::string>& notes);
 
 // --require: [SUBDOMAIN:]NAME[.STAT] OP NUMBER.
 enum class CompareOp { lt, le, gt, ge, eq, ne };

@@ -800,6 +800,7 @@ class Improver {
     std::vector<std::uint32_t> free;
     std::uint32_t next = 0, end = 0;
     bool short_of_slots = false;
+    FlipCounts made;
   };
 
   // One round of blocks (vertex v in block (v + shift) / size).
@@ -840,17 +841,15 @@ class Improver {
                             block.short_of_slots = false;
                             const FlipCounts c = flip_poor(p, below);
                             if (c.edge_removals + c.face_flips > 0 || !block.short_of_slots) handled[i] = 1;
-                            block_counts_.local().edge_removals += c.edge_removals;
-                            block_counts_.local().face_flips += c.face_flips;
+                            block.made.edge_removals += c.edge_removals;
+                            block.made.face_flips += c.face_flips;
                           }
                           publish("bulk flips", done += block.poor.size(), poor.size());
                         }
                       });
     FlipCounts all;
-    block_counts_.combine_each([&](FlipCounts& c) {
-      all.edge_removals += c.edge_removals, all.face_flips += c.face_flips;
-      c = FlipCounts{};
-    });
+    for (const FlipBlock& block : blocks)
+      all.edge_removals += block.made.edge_removals, all.face_flips += block.made.face_flips;
     return all;
   }
 
@@ -1336,7 +1335,6 @@ class Improver {
   static inline thread_local FlipBlock* block_ = nullptr;
   static constexpr std::uint32_t kNoColour = ~0u;
   std::vector<std::uint32_t> colour_;  // the bulk smoothing's class of each vertex, or kNoColour
-  tbb::enumerable_thread_specific<FlipCounts> block_counts_;
   // The bulk smoothing's values of each tetrahedron where its vertices are,
   // kept through the moves of a sweep, so that judging a star before a move
   // costs nothing (each slot written only from the task of one of its
