@@ -53,8 +53,8 @@ struct ImproveOptions {
   // for 0.3 s more (each pass visits only the tetrahedra below the target).
   int max_passes = 100;
   // Rounds of the bulk stage, before the sliver removal: flips of the
-  // tetrahedra with a radius ratio under 0.6, then a sweep of smoothing over
-  // every vertex that may move (0: none). Measured with default sizes, two
+  // tetrahedra with a radius ratio under 0.6 (0.7 in the last two), then a
+  // sweep of smoothing over every vertex that may move (0: none). Measured with default sizes, two
   // threads (bench/results/bulk-2026-12-20.md): radius ratio p5 / median on
   // RING A1 0.39 / 0.68 -> 0.48 / 0.71, on the faulted model 0.38 / 0.67 ->
   // 0.46 / 0.70, for -9 to +45 percent time per model in one run (noise about
@@ -68,6 +68,12 @@ struct ImproveOptions {
   // size 160, 149k vertices, one sweep's flips left to one thread: 8192 31
   // percent, 16384 20, 32768 10. Tests set it small to reach the blocks.
   std::uint32_t flip_block_vertices = 32768;
+  // The point the mesh's coordinates are measured from: the input surfaces
+  // are queried at a mesh point plus `origin`. geo-mesh improves CGAL's
+  // mesh in CGAL's frame, near the origin, and moves it back after, so that
+  // a model at UTM coordinates gets the decisions of the same model at the
+  // origin rather than those its coordinates' rounding makes.
+  Point origin{0, 0, 0};
   // Set from outside (a time limit): improve_mesh throws ImproveStopped
   // between two operations, the mesh half improved; may be null.
   const std::atomic<bool>* stop = nullptr;

@@ -17,13 +17,12 @@
 namespace geotet::detail {
 
 // Fills result.mesh from the complex: only the vertices used, tetrahedra
-// positively oriented, triangles facing the front of their input part.
-// `frame` gets each vertex's coordinates as CGAL has them, before the
-// offset (the same for a model and the model moved: mesh_order.hpp sorts on
-// them).
+// positively oriented, triangles facing the front of their input part. The
+// coordinates are CGAL's, the model's minus the domain's offset (the same
+// for a model and the model moved); run_cgal_mesher's caller moves them back.
 template <class C3t3>
 void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::size_t>& patch_of_cgal,
-                 const Point& offset, MeshResult& result, std::vector<Point>& frame) {
+                 const Point& offset, MeshResult& result) {
   using Vertex_handle = typename C3t3::Vertex_handle;
   TetMesh& mesh = result.mesh;
   // Our vertex ids by CGAL's time stamps (unique per vertex, about as many as
@@ -34,7 +33,6 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
   for (auto v : c3t3.triangulation().finite_vertex_handles()) last_stamp = std::max(last_stamp, v->time_stamp());
   std::vector<std::uint32_t> ids(last_stamp + 1, kUnset);
   mesh.vertices.reserve(c3t3.triangulation().number_of_vertices());
-  frame.reserve(c3t3.triangulation().number_of_vertices());
   mesh.tetrahedra.reserve(c3t3.number_of_cells_in_complex());
   mesh.tetrahedron_refs.reserve(c3t3.number_of_cells_in_complex());
   auto id = [&](Vertex_handle v) {
@@ -42,8 +40,7 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
     if (slot == kUnset) {
       slot = static_cast<std::uint32_t>(mesh.vertices.size());
       const auto& p = v->point();
-      frame.push_back(Point{p.x(), p.y(), p.z()});
-      mesh.vertices.push_back(frame.back() + offset);
+      mesh.vertices.push_back(Point{p.x(), p.y(), p.z()});
       mesh.vertex_refs.push_back(0);
     }
     return slot;
@@ -72,7 +69,7 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
       const int here = c3t3.is_in_complex(cell) ? static_cast<int>(c3t3.subdomain_index(cell)) : 0;
       const int there = c3t3.is_in_complex(mirror) ? static_cast<int>(c3t3.subdomain_index(mirror)) : 0;
       const auto& q = cell->vertex(i)->point();
-      const Point opposite = Point{q.x(), q.y(), q.z()} + offset;
+      const Point opposite{q.x(), q.y(), q.z()};
       const bool cell_in_front = dot(normal, opposite - pa) > 0;
       if (here == sides.front || there == sides.back)
         flip = !cell_in_front;
@@ -81,7 +78,7 @@ void to_tet_mesh(const C3t3& c3t3, const CgalRun& run, const std::vector<std::si
     } else {
       // One stratum on both sides (a fault tip): face like the nearest input triangle.
       const Point centre = (1.0 / 3) * (pa + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]);
-      const SurfaceIndex::Hit near = run.index.closest(centre);
+      const SurfaceIndex::Hit near = run.index.closest(centre + offset);
       const TriangleRef& r = run.index.triangles()[near.triangle];
       const Triangle& input = triangle_at(run.complex, r);
       const Point input_normal =

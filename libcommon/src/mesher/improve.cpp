@@ -61,12 +61,18 @@ constexpr double kBulkFloor = 0.3;
 // Before each sweep, flips on the tetrahedra with a smaller radius ratio
 // (measured on RING A1 and the faulted model at 1/50 of the diagonal, two
 // sweeps: 0.5 gave p5 0.541 and 0.554, 0.7 0.548 and 0.577; 0.8 little more
-// for a third more time). 0.7 raised RING A1's median with the default
-// grading from 0.851 to 0.855 for half a second more, but broke the mesh's
-// invariance under a shift to UTM coordinates (MesherLargeCoordinates): the
-// improvement runs on the shifted-back coordinates, whose rounding then
-// decided a flip.
+// for a third more time). 0.7 before the last two sweeps, 0.6 before the
+// others: with default sizes, RING A1 on one thread had a median of 0.851
+// with 0.6 throughout (bulk flips 0.47 s), 0.854 with 0.7 throughout
+// (1.05 s: many more tetrahedra tried), 0.855 with this (0.72 s; these
+// times before remove_edge's floor); layercake on two threads 0.845 to
+// 0.851 in 5 runs with 0.6, 0.853 to 0.858 in 4 with this and the flips'
+// sliver guard (keeps_sliver_targets). (0.7 had broken the invariance
+// under a shift to UTM coordinates while the improvement ran in model
+// coordinates, whose rounding decided a flip: it now runs in CGAL's frame,
+// ImproveOptions::origin.)
 constexpr double kBulkFlipBelow = 0.6;
+constexpr double kBulkFlipBelowLastTwo = 0.7;
 // Edge splits add vertices: at most this share of the mesh's vertices (and at
 // least kMinSplits), a guard against a region that keeps asking for more
 // (measured: 16 splits on the faulted model's 17k vertices, 39 on hardcorner's 3k).
@@ -393,7 +399,7 @@ class Improver {
         freedom_[v] = Freedom::plane, axis_[v] = unit(n0);
       } else if (surfaces_) {
         // It stays on the part of the input surface it is on now.
-        const std::size_t near = surfaces_->closest(points_[v]).triangle;
+        const std::size_t near = surfaces_->closest(points_[v] + options_.origin).triangle;
         const TriangleRef& on = surfaces_->triangles()[near];
         if (static_cast<int>(on.surface) + 1 == ref) {
           freedom_[v] = Freedom::curved, axis_[v] = unit(normal);
@@ -467,18 +473,19 @@ class Improver {
     // of the whole surface took a quarter of RING A5's run, most of it here).
     {
       const std::array<Point, 3> t = surfaces_->corners(on_triangle_[v]);
-      const ClosestPoint c = closest_point_on_triangle(p, t[0], t[1], t[2]);
+      const Point& o = options_.origin;
+      const ClosestPoint c = closest_point_on_triangle(p, t[0] - o, t[1] - o, t[2] - o);
       if (c.feature == ClosestFeature::face) {
         if (std::sqrt(c.squared_distance) > kMaxProjection * distance(p, points_[v])) return false;
         p = c.point;
         return true;
       }
     }
-    const SurfaceIndex::Hit hit = surfaces_->closest(p);
+    const SurfaceIndex::Hit hit = surfaces_->closest(p + options_.origin);
     const TriangleRef& on = surfaces_->triangles()[hit.triangle];
     if (static_cast<int>(on.surface) + 1 != surface_[v] || on.part != part_[v]) return false;
     if (hit.distance > kMaxProjection * distance(p, points_[v])) return false;
-    p = hit.point;
+    p = hit.point - options_.origin;
     on_triangle_[v] = static_cast<std::uint32_t>(hit.triangle);  // v's own slot: safe from v's task
     return true;
   }
@@ -885,7 +892,7 @@ class Improver {
   void improve_bulk(ImproveReport& report) {
     for (int sweep = 0; sweep < options_.smoothing_sweeps; ++sweep) {
       const Stopwatch flips_watch;
-      flip_for_bulk(kBulkFlipBelow, report);
+      flip_for_bulk(sweep + 2 >= options_.smoothing_sweeps ? kBulkFlipBelowLastTwo : kBulkFlipBelow, report);
       report.bulk_flip_seconds += flips_watch.seconds();
       const Stopwatch smoothing_watch;
       bulk_values_.assign(tets_.size(), BulkValue{});  // the flips made new tetrahedra
@@ -910,10 +917,15 @@ class Improver {
     }
   }
 
+  // Unrolled: std::find over four corners was a call per tetrahedron, 6
+  // percent of a one-thread run of the bundled example (perf).
+  static bool has_corner(const Tetrahedron& k, std::uint32_t v) {
+    return k[0] == v || k[1] == v || k[2] == v || k[3] == v;
+  }
   std::vector<std::uint32_t> tets_with(std::uint32_t a, std::uint32_t b) const {
     std::vector<std::uint32_t> r;
     for (std::uint32_t t : incident_[a])
-      if (std::find(tets_[t].begin(), tets_[t].end(), b) != tets_[t].end()) r.push_back(t);
+      if (has_corner(tets_[t], b)) r.push_back(t);
     return r;
   }
 
@@ -959,6 +971,26 @@ class Improver {
     for (std::uint32_t v : tets_[t])
       if (v != a && v != b) other[m++] = v;
     return other;
+  }
+
+  // In the bulk stage a flip, like a move, takes no tetrahedron past the
+  // sliver targets unless one it replaces was past them as far: a flip for
+  // the radius ratio had made the bundled example's one tetrahedron at 11.99
+  // degrees, which the sliver passes could not take back. (Checked only
+  // under kShapeCheckedBelow, like the moves, and on a flip already chosen.)
+  bool keeps_sliver_targets(const std::uint32_t* replaced, std::size_t replaced_count, const Tetrahedron* made,
+                            std::size_t made_count) const {
+    if (!bulk_mode_) return true;
+    const auto shape = [&](const Tetrahedron& k) {
+      const Point &p0 = points_[k[0]], &p1 = points_[k[1]], &p2 = points_[k[2]], &p3 = points_[k[3]];
+      return tet_radius_ratio(p0, p1, p2, p3) < kShapeCheckedBelow ? shape_from(dihedral_extremes(p0, p1, p2, p3))
+                                                                   : 180.0;
+    };
+    double before = options_.target_angle;
+    for (std::size_t i = 0; i < replaced_count; ++i) before = std::min(before, shape(tets_[replaced[i]]));
+    for (std::size_t i = 0; i < made_count; ++i)
+      if (shape(made[i]) < before) return false;
+    return true;
   }
 
   bool try_edge_removals(std::uint32_t t, bool on_surface = false) {
@@ -1089,12 +1121,18 @@ class Improver {
       }
     }
 
-    // Dynamic programme over the triangulations of the ring polygon.
+    // Dynamic programme over the triangulations of the ring polygon, for the
+    // one whose worst tetrahedron is best. Only a result above `floor` is
+    // taken, so a candidate is judged no further once it is at or under it:
+    // the same choice, for fewer tetrahedra judged (most poor tetrahedra of
+    // the bulk stage cannot be flipped, and were judged in full).
+    const double floor = std::max(before + kMinGain, 0.0);
     auto new_pair = [&](std::size_t i, std::size_t k, std::size_t j) {
       const Point& pi = points_[ring[i]];
       const Point& pk = points_[ring[k]];
       const Point& pj = points_[ring[j]];
-      return std::min(shape_angle(pi, pk, pj, points_[b]), shape_angle(pi, pj, pk, points_[a]));
+      const double below_b = shape_angle(pi, pk, pj, points_[b]);
+      return below_b <= floor ? below_b : std::min(below_b, shape_angle(pi, pj, pk, points_[a]));
     };
     constexpr double kNone = std::numeric_limits<double>::infinity();
     std::array<std::array<double, kMaxRing>, kMaxRing> best{};
@@ -1104,24 +1142,29 @@ class Improver {
         const std::size_t j = i + span;
         best[i][j] = span == 1 ? kNone : -kNone;
         for (std::size_t k = i + 1; k < j; ++k) {
-          const double q = std::min({best[i][k], best[k][j], new_pair(i, k, j)});
+          const double parts = std::min(best[i][k], best[k][j]);
+          if (!(parts > floor)) continue;  // every triangulation through k stays at or under the floor
+          const double q = std::min(parts, new_pair(i, k, j));
           if (q > best[i][j]) best[i][j] = q, split[i][j] = k;
         }
       }
-    if (!(best[0][n - 1] > before + kMinGain) || best[0][n - 1] <= 0 || !room_for(2 * (n - 2), n)) return false;
-    for (std::uint32_t t : around) remove_tet(t);
-    if (flat != n) move_surface_diagonal(a, b, flat_pair[0], flat_pair[1]);
-    std::vector<std::pair<std::size_t, std::size_t>> stack{{0, n - 1}};
-    while (!stack.empty()) {
-      const auto [i, j] = stack.back();
-      stack.pop_back();
+    if (!(best[0][n - 1] > floor)) return false;
+    std::array<Tetrahedron, 2 * (kMaxRing - 2)> made;
+    std::size_t count = 0;
+    std::array<std::pair<std::size_t, std::size_t>, kMaxRing> stack{{{0, n - 1}}};
+    for (std::size_t depth = 1; depth > 0;) {
+      const auto [i, j] = stack[--depth];
       if (j - i < 2) continue;
       const std::size_t k = split[i][j];
-      add_tet(Tetrahedron{ring[i], ring[k], ring[j], b}, ref);
-      add_tet(Tetrahedron{ring[i], ring[j], ring[k], a}, ref);
-      stack.push_back({i, k});
-      stack.push_back({k, j});
+      made[count++] = Tetrahedron{ring[i], ring[k], ring[j], b};
+      made[count++] = Tetrahedron{ring[i], ring[j], ring[k], a};
+      stack[depth++] = {i, k};
+      stack[depth++] = {k, j};
     }
+    if (!keeps_sliver_targets(around.data(), n, made.data(), count) || !room_for(count, n)) return false;
+    for (std::uint32_t t : around) remove_tet(t);
+    if (flat != n) move_surface_diagonal(a, b, flat_pair[0], flat_pair[1]);
+    for (std::size_t i = 0; i < count; ++i) add_tet(made[i], ref);
     return true;
   }
 
@@ -1159,7 +1202,7 @@ class Improver {
     for (std::uint32_t u : incident_[a]) {
       if (u == t) continue;
       const Tetrahedron& k = tets_[u];
-      if (std::find(k.begin(), k.end(), b) != k.end() && std::find(k.begin(), k.end(), c) != k.end()) {
+      if (has_corner(k, b) && has_corner(k, c)) {
         other = u, found = true;
         break;
       }
@@ -1173,11 +1216,14 @@ class Improver {
     const double od = orient(a, b, c, d), oe = orient(a, b, c, e);
     if (std::abs(od) >= std::abs(oe) ? od < 0 : oe > 0) std::swap(a, b);
     const std::array<Tetrahedron, 3> made{Tetrahedron{a, b, e, d}, Tetrahedron{b, c, e, d}, Tetrahedron{c, a, e, d}};
+    const double floor = std::max(std::min(quality(t), quality(other)) + kMinGain, 0.0);  // as in remove_edge
     double after = 180;
-    for (const Tetrahedron& k : made)
+    for (const Tetrahedron& k : made) {
       after = std::min(after, shape_angle(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]));
-    const double before = std::min(quality(t), quality(other));
-    if (!(after > before + kMinGain) || after <= 0 || !room_for(3, 2)) return false;
+      if (after <= floor) return false;
+    }
+    const std::array<std::uint32_t, 2> replaced{t, other};
+    if (!keeps_sliver_targets(replaced.data(), 2, made.data(), 3) || !room_for(3, 2)) return false;
     const int ref = refs_[t];
     remove_tet(t);
     remove_tet(other);
@@ -1207,7 +1253,7 @@ class Improver {
     for (std::uint32_t u : incident_[a]) {
       before = std::min(before, quality(u));
       Tetrahedron k = tets_[u];
-      if (std::find(k.begin(), k.end(), b) != k.end()) {
+      if (has_corner(k, b)) {
         touches_b = true;
         continue;
       }

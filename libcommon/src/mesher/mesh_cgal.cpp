@@ -244,11 +244,8 @@ void mesh_with(const CgalRun& run, const Domain& domain, const SizeTables& sizes
   // of a 4.5 s run, and to_tet_mesh takes only the vertices the complex uses.
   start = Clock::now();
   report(run.progress, "output", 0.0);
-  {
-    std::vector<Point> frame;
-    to_tet_mesh(c3t3, run, patch_of_cgal, offset, result, frame);
-    order_for_locality(result.mesh, frame);
-  }
+  to_tet_mesh(c3t3, run, patch_of_cgal, offset, result);
+  order_for_locality(result.mesh, result.mesh.vertices);
   // Freeing the triangulation took 0.025 s at 250k tetrahedra (measured):
   // with several threads, another thread does it while the sliver removal starts.
   if (parallel && thread_count(options) > 1 && run.background)
@@ -271,7 +268,7 @@ bool parallel_refinement(const MeshOptions& options) {
 #endif
 }
 
-void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
+Point run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   // Deterministic random choices (initial points) run after run.
   CGAL::get_default_random() = CGAL::Random(0);
   CGAL::Random random(0);
@@ -340,10 +337,11 @@ void run_cgal_mesher(const CgalRun& run, MeshResult& result) {
   if (parallel_refinement(run.options)) {
     tbb::global_control control(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     mesh_with<CGAL::Parallel_tag>(run, domain, sizes, grading, patch_of_cgal, offset, install_locator, result);
-    return;
+    return offset;
   }
 #endif
   mesh_with<CGAL::Sequential_tag>(run, domain, sizes, grading, patch_of_cgal, offset, install_locator, result);
+  return offset;
 }
 
 }  // namespace geotet::detail

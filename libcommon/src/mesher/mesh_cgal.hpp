@@ -72,7 +72,9 @@ inline int thread_count(const MeshOptions& options) {
 // overrides it on one thread, for benchmarks (other values are ignored).
 bool parallel_refinement(const MeshOptions& options);
 
-// Fills result.mesh, result.phases and the counts.
-void run_cgal_mesher(const CgalRun& run, MeshResult& result);
+// Fills result.mesh, result.phases and the counts. The mesh's coordinates
+// are CGAL's, near the origin: the model's minus the returned offset (zero
+// unless the model lies far from the origin), for the caller to add back.
+Point run_cgal_mesher(const CgalRun& run, MeshResult& result);
 
 }  // namespace geotet::detail

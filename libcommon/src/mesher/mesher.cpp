@@ -289,6 +289,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
   // vertex limit the budget's.
   const auto mesh_and_improve = [&](MeshOptions run_options) {
     run_options.max_vertices = limit;
+    Point origin{0, 0, 0};  // of CGAL's coordinates, until the mesh is moved back (below)
     const detail::CgalRun run{complex,
                               patches,
                               plan,
@@ -302,7 +303,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
                               &background};
     try {
       const auto cgal_start = std::chrono::steady_clock::now();
-      detail::run_cgal_mesher(run, result);
+      origin = detail::run_cgal_mesher(run, result);
       // What CGAL's phases do not count: building the domain's AABB trees and the conversion to our mesh.
       double in_phases = 0;
       for (const MeshPhase& p : result.phases)
@@ -326,6 +327,7 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       const auto start = std::chrono::steady_clock::now();
       report(tracked, "improve", 0.0);
       ImproveOptions improvement = options.improvement;
+      improvement.origin = origin;
       improvement.stop = &stop;  // the watchdog's: the run's time limit and --time-limit improve=S
       LiveCounts live;
       improvement.live = &live;
@@ -368,6 +370,8 @@ MeshResult mesh_complex(const SurfaceComplex& complex, const MeshOptions& option
       }
       result.phases.push_back(std::move(phase));
     }
+    if (origin != Point{0, 0, 0})
+      for (Point& p : result.mesh.vertices) p = p + origin;
   };
   mesh_and_improve(options);
   // CGAL's parallel mesher leaves flat tetrahedra on planar surfaces; the one
