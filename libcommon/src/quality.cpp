@@ -4,6 +4,10 @@
 #include "geotet/quality.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <array>
@@ -159,6 +163,15 @@ const char* to_string(Stat stat) { return kStatNames[static_cast<int>(stat)]; }
 
 // ---------------------------------------------------------------- one tetrahedron
 
+namespace {
+// Signed volume, by tet_quality's own expression (the same bits; geometry's
+// signed_volume groups the terms otherwise).
+double metric_volume(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
+  const Point a = p1 - p0, b = p2 - p0, c = p3 - p0;
+  return dot(a, cross(b, c)) / 6.0;
+}
+}  // namespace
+
 TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2, const Point& p3) {
   const Point a = p1 - p0, b = p2 - p0, c = p3 - p0;
   const Point edges[6] = {a, b, c, b - a, c - a, c - b};
@@ -196,20 +209,41 @@ TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2, const 
   q[Metric::radius_edge] = adet > 0 ? R / lmin : kInf;
   q[Metric::mmg_q] = sum2 > 0 ? 72 * kSqrt3 * volume / (sum2 * std::sqrt(sum2)) : 0.0;
 
-  // Dihedral angle at the edge shared by faces k and l: pi minus the angle of their outward normals.
+  // Dihedral angle at the edge shared by faces k and l: pi minus the angle of
+  // their outward normals, by atan2 (accurate near 0 and 180 degrees). The
+  // angle falls as the normals' cosine rises, so the cosines pick the pairs
+  // of the smallest and the largest, and atan2 runs for those two only (six
+  // atan2 a tetrahedron were half of geo-quality's metrics).
   static constexpr int kPairs[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  double dmin = kInf, dmax = -kInf;
-  for (const auto& kl : kPairs) {
-    const Point& nk = n[kl[0]];
-    const Point& nl_ = n[kl[1]];
-    // A degenerate face has no normal: its angles count as 0 (atan2(0, -0) would be 180).
-    const double angle =
-        nl[kl[0]] > 0 && nl[kl[1]] > 0 ? std::atan2(norm(cross(nk, nl_)), -dot(nk, nl_)) * (180.0 / kPi) : 0.0;
-    dmin = std::min(dmin, angle);
-    dmax = std::max(dmax, angle);
+  const auto dihedral = [&](int pair) {
+    const Point& nk = n[kPairs[pair][0]];
+    const Point& nl_ = n[kPairs[pair][1]];
+    return std::atan2(norm(cross(nk, nl_)), -dot(nk, nl_)) * (180.0 / kPi);
+  };
+  bool picked = nl[0] > 0 && nl[1] > 0 && nl[2] > 0 && nl[3] > 0;
+  int smallest = 0, largest = 0;
+  double highest = -kInf, lowest = kInf;
+  for (int pair = 0; picked && pair < 6; ++pair) {
+    const int k = kPairs[pair][0], l = kPairs[pair][1];
+    const double cosine = dot(n[k], n[l]) / (nl[k] * nl[l]);  // of the normals: the angle's is minus this
+    if (std::isnan(cosine)) picked = false;                   // overflowing coordinates: every angle, below
+    if (cosine > highest) highest = cosine, largest = pair;
+    if (cosine < lowest) lowest = cosine, smallest = pair;
   }
-  q[Metric::min_dihedral] = dmin;
-  q[Metric::max_dihedral] = dmax;
+  if (picked) {
+    q[Metric::min_dihedral] = dihedral(smallest);
+    q[Metric::max_dihedral] = dihedral(largest);
+  } else {
+    // A degenerate face has no normal: its angles count as 0 (atan2(0, -0) would be 180).
+    double dmin = kInf, dmax = -kInf;
+    for (int pair = 0; pair < 6; ++pair) {
+      const double angle = nl[kPairs[pair][0]] > 0 && nl[kPairs[pair][1]] > 0 ? dihedral(pair) : 0.0;
+      dmin = std::min(dmin, angle);
+      dmax = std::max(dmax, angle);
+    }
+    q[Metric::min_dihedral] = dmin;
+    q[Metric::max_dihedral] = dmax;
+  }
 
   // Face i: the vector from the centroid to the face centroid is (f_i - p_i)/4, so the cosine
   // with the outward normal is the height of p_i over the face over |p_i - f_i|.
@@ -339,11 +373,11 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
     if (ids.empty() || ids.back() != ref_of(t)) ids.push_back(ref_of(t));  // cheap for sorted refs
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  std::vector<std::uint32_t> slot(n);
+  std::vector<std::uint32_t> group_of(n);
   std::vector<std::size_t> start(ids.size() + 1, 0);
   for (std::size_t t = 0; t < n; ++t) {
-    slot[t] = static_cast<std::uint32_t>(std::lower_bound(ids.begin(), ids.end(), ref_of(t)) - ids.begin());
-    ++start[slot[t] + 1];
+    group_of[t] = static_cast<std::uint32_t>(std::lower_bound(ids.begin(), ids.end(), ref_of(t)) - ids.begin());
+    ++start[group_of[t] + 1];
   }
   for (std::size_t g = 0; g < ids.size(); ++g) start[g + 1] += start[g];
   std::vector<std::size_t> next(start.begin(), start.end() - 1);
@@ -354,43 +388,65 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
       report.subdomains[g].name = it->second;
   }
 
-  // One pass: every metric of every tetrahedron, struct of arrays in subdomain order.
-  std::array<std::unique_ptr<double[]>, kMetricCount> values;
-  for (auto& v : values) v.reset(new double[std::max<std::size_t>(n, 1)]);
-  ThrottledProgress shown(options.progress, "metrics");
-  for (std::size_t t = 0; t < n; ++t) {
-    shown.update(t, n);
-    const Tetrahedron& tet = mesh.tetrahedra[t];
-    for (std::uint32_t v : tet)
+  for (std::size_t t = 0; t < n; ++t)
+    for (std::uint32_t v : mesh.tetrahedra[t])
       if (v >= nv)
         throw Error(label, "tetrahedron " + std::to_string(t + 1) + " refers to vertex " + std::to_string(v + 1) +
                                ", the mesh has " + std::to_string(nv));
-    const Point& p0 = mesh.vertices[tet[0]];
-    const Point& p1 = mesh.vertices[tet[1]];
-    const Point& p2 = mesh.vertices[tet[2]];
-    const Point& p3 = mesh.vertices[tet[3]];
-    const TetQuality q = tet_quality(p0, p1, p2, p3);
-    GroupQuality& g = report.subdomains[slot[t]];
-    const std::size_t i = next[slot[t]]++;
-    for (int m = 0; m < kMetricCount; ++m) {
-      double x = q.values[m];
-      if (std::isnan(x)) x = kMetrics[m].higher_is_better ? -kInf : kInf;  // overflowing coordinates
-      values[m][i] = x;
-    }
-    g.volume += q[Metric::volume];
-    const auto sign = CGAL::orientation(cgal_point(p0), cgal_point(p1), cgal_point(p2), cgal_point(p3));
-    if (sign == CGAL::POSITIVE) continue;
-    ++(sign == CGAL::NEGATIVE ? g.negative_volumes : g.zero_volumes);
-    if (report.bad.size() < options.listed_bad)
-      report.bad.push_back({t, ref_of(t), q[Metric::volume], sign == CGAL::NEGATIVE});
-  }
-
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (std::uint32_t v : mesh.triangles[t])
       if (v >= nv)
         throw Error(label, "triangle " + std::to_string(t + 1) + " refers to vertex " + std::to_string(v + 1) +
                                ", the mesh has " + std::to_string(nv));
-  report.structure = check_structure(mesh);
+  std::vector<std::uint32_t> slot(n);  // each tetrahedron's place in its subdomain's range
+  for (std::size_t t = 0; t < n; ++t) slot[t] = static_cast<std::uint32_t>(next[group_of[t]]++);
+
+  // Every metric of every tetrahedron, struct of arrays in subdomain order,
+  // and its exact orientation; in parallel, each tetrahedron into its own
+  // slots (the same values with any number of threads), in chunks for the
+  // progress line. The structure check (one thread) runs beside it.
+  std::array<std::unique_ptr<double[]>, kMetricCount> values;
+  for (auto& v : values) v.reset(new double[std::max<std::size_t>(n, 1)]);
+  std::vector<signed char> orientation(n);
+  tbb::parallel_invoke([&] { report.structure = check_structure(mesh); },
+                       [&] {
+                         constexpr std::size_t kChunk = std::size_t{1} << 18;
+                         ThrottledProgress shown(options.progress, "metrics", 1);
+                         for (std::size_t first = 0; first < n; first += kChunk) {
+                           shown.update(first, n);
+                           tbb::parallel_for(tbb::blocked_range<std::size_t>(first, std::min(n, first + kChunk), 4096),
+                                             [&](const tbb::blocked_range<std::size_t>& r) {
+                                               for (std::size_t t = r.begin(); t != r.end(); ++t) {
+                                                 const Tetrahedron& tet = mesh.tetrahedra[t];
+                                                 const Point& p0 = mesh.vertices[tet[0]];
+                                                 const Point& p1 = mesh.vertices[tet[1]];
+                                                 const Point& p2 = mesh.vertices[tet[2]];
+                                                 const Point& p3 = mesh.vertices[tet[3]];
+                                                 const TetQuality q = tet_quality(p0, p1, p2, p3);
+                                                 for (int m = 0; m < kMetricCount; ++m) {
+                                                   double x = q.values[m];
+                                                   // Overflowing coordinates.
+                                                   if (std::isnan(x)) x = kMetrics[m].higher_is_better ? -kInf : kInf;
+                                                   values[m][slot[t]] = x;
+                                                 }
+                                                 orientation[t] = static_cast<signed char>(CGAL::orientation(
+                                                     cgal_point(p0), cgal_point(p1), cgal_point(p2), cgal_point(p3)));
+                                               }
+                                             });
+                         }
+                       });
+  // Volumes summed, and the inverted and flat counted, in tetrahedron order.
+  for (std::size_t t = 0; t < n; ++t) {
+    const Tetrahedron& tet = mesh.tetrahedra[t];
+    const double volume =
+        signed_volume(mesh.vertices[tet[0]], mesh.vertices[tet[1]], mesh.vertices[tet[2]], mesh.vertices[tet[3]]);
+    GroupQuality& g = report.subdomains[group_of[t]];
+    g.volume += volume;
+    if (orientation[t] == CGAL::POSITIVE) continue;
+    const bool negative = orientation[t] == CGAL::NEGATIVE;
+    ++(negative ? g.negative_volumes : g.zero_volumes);
+    if (report.bad.size() < options.listed_bad) report.bad.push_back({t, ref_of(t), volume, negative});
+  }
 
   report.whole.whole_mesh = true;
   for (std::size_t g = 0; g < ids.size(); ++g) {
@@ -402,9 +458,12 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
     report.whole.volume += q.volume;
   }
 
-  // The whole mesh on a copy (selection reorders it), then each subdomain in place.
-  std::unique_ptr<double[]> buffer(new double[std::max<std::size_t>(n, 1)]);
-  for (int m = 0; m < kMetricCount; ++m) {
+  // The whole mesh on a copy (selection reorders it), then each subdomain in
+  // place; the metrics in parallel, each into its own summaries.
+  tbb::enumerable_thread_specific<std::unique_ptr<double[]>> buffers;
+  tbb::parallel_for(0, kMetricCount, [&](int m) {
+    std::unique_ptr<double[]>& buffer = buffers.local();
+    if (!buffer) buffer.reset(new double[std::max<std::size_t>(n, 1)]);
     std::copy(values[m].get(), values[m].get() + n, buffer.get());
     MetricSummary& whole = report.whole.metrics[m];
     whole = summarize(buffer.get(), n, kMetrics[m], options.bins, nullptr, options.percentiles);
@@ -413,7 +472,7 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
           ids.size() == 1 ? whole
                           : summarize(values[m].get() + start[g], start[g + 1] - start[g], kMetrics[m], options.bins,
                                       &whole.histogram, options.percentiles);
-  }
+  });
   return report;
 }
 
