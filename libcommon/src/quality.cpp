@@ -408,6 +408,23 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
   std::array<std::unique_ptr<double[]>, kMetricCount> values;
   for (auto& v : values) v.reset(new double[std::max<std::size_t>(n, 1)]);
   std::vector<signed char> orientation(n);
+  const auto measure = [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t t = r.begin(); t != r.end(); ++t) {
+      const Tetrahedron& tet = mesh.tetrahedra[t];
+      const Point& p0 = mesh.vertices[tet[0]];
+      const Point& p1 = mesh.vertices[tet[1]];
+      const Point& p2 = mesh.vertices[tet[2]];
+      const Point& p3 = mesh.vertices[tet[3]];
+      const TetQuality q = tet_quality(p0, p1, p2, p3);
+      for (int m = 0; m < kMetricCount; ++m) {
+        double x = q.values[m];
+        if (std::isnan(x)) x = kMetrics[m].higher_is_better ? -kInf : kInf;  // overflowing coordinates
+        values[m][slot[t]] = x;
+      }
+      orientation[t] =
+          static_cast<signed char>(CGAL::orientation(cgal_point(p0), cgal_point(p1), cgal_point(p2), cgal_point(p3)));
+    }
+  };
   tbb::parallel_invoke([&] { report.structure = check_structure(mesh); },
                        [&] {
                          constexpr std::size_t kChunk = std::size_t{1} << 18;
@@ -415,31 +432,14 @@ QualityReport compute_quality(const TetMesh& mesh, const QualityOptions& options
                          for (std::size_t first = 0; first < n; first += kChunk) {
                            shown.update(first, n);
                            tbb::parallel_for(tbb::blocked_range<std::size_t>(first, std::min(n, first + kChunk), 4096),
-                                             [&](const tbb::blocked_range<std::size_t>& r) {
-                                               for (std::size_t t = r.begin(); t != r.end(); ++t) {
-                                                 const Tetrahedron& tet = mesh.tetrahedra[t];
-                                                 const Point& p0 = mesh.vertices[tet[0]];
-                                                 const Point& p1 = mesh.vertices[tet[1]];
-                                                 const Point& p2 = mesh.vertices[tet[2]];
-                                                 const Point& p3 = mesh.vertices[tet[3]];
-                                                 const TetQuality q = tet_quality(p0, p1, p2, p3);
-                                                 for (int m = 0; m < kMetricCount; ++m) {
-                                                   double x = q.values[m];
-                                                   // Overflowing coordinates.
-                                                   if (std::isnan(x)) x = kMetrics[m].higher_is_better ? -kInf : kInf;
-                                                   values[m][slot[t]] = x;
-                                                 }
-                                                 orientation[t] = static_cast<signed char>(CGAL::orientation(
-                                                     cgal_point(p0), cgal_point(p1), cgal_point(p2), cgal_point(p3)));
-                                               }
-                                             });
+                                             measure);
                          }
                        });
   // Volumes summed, and the inverted and flat counted, in tetrahedron order.
   for (std::size_t t = 0; t < n; ++t) {
     const Tetrahedron& tet = mesh.tetrahedra[t];
     const double volume =
-        signed_volume(mesh.vertices[tet[0]], mesh.vertices[tet[1]], mesh.vertices[tet[2]], mesh.vertices[tet[3]]);
+        metric_volume(mesh.vertices[tet[0]], mesh.vertices[tet[1]], mesh.vertices[tet[2]], mesh.vertices[tet[3]]);
     GroupQuality& g = report.subdomains[group_of[t]];
     g.volume += volume;
     if (orientation[t] == CGAL::POSITIVE) continue;

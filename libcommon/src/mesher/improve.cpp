@@ -634,13 +634,17 @@ class Improver {
   struct BulkValue {
     double ratio = kUnknown, shape = 180;
   };
+  BulkValue bulk_value(const Point& p0, const Point& p1, const Point& p2, const Point& p3) const {
+    BulkValue b;
+    b.ratio = tet_radius_ratio(p0, p1, p2, p3);
+    if (b.ratio < kShapeCheckedBelow) b.shape = shape_from(dihedral_extremes(p0, p1, p2, p3));
+    return b;
+  }
+  // Tetrahedron t's, with its vertex v at p.
   BulkValue bulk_value(std::uint32_t t, std::uint32_t v, const Point& p) const {
     std::array<Point, 4> q;
     for (int i = 0; i < 4; ++i) q[i] = tets_[t][i] == v ? p : points_[tets_[t][i]];
-    BulkValue b;
-    b.ratio = tet_radius_ratio(q[0], q[1], q[2], q[3]);
-    if (b.ratio < kShapeCheckedBelow) b.shape = shape_from(dihedral_extremes(q[0], q[1], q[2], q[3]));
-    return b;
+    return bulk_value(q[0], q[1], q[2], q[3]);
   }
 
   struct StarBulk {
@@ -982,9 +986,7 @@ class Improver {
                             std::size_t made_count) const {
     if (!bulk_mode_) return true;
     const auto shape = [&](const Tetrahedron& k) {
-      const Point &p0 = points_[k[0]], &p1 = points_[k[1]], &p2 = points_[k[2]], &p3 = points_[k[3]];
-      return tet_radius_ratio(p0, p1, p2, p3) < kShapeCheckedBelow ? shape_from(dihedral_extremes(p0, p1, p2, p3))
-                                                                   : 180.0;
+      return bulk_value(points_[k[0]], points_[k[1]], points_[k[2]], points_[k[3]]).shape;
     };
     double before = options_.target_angle;
     for (std::size_t i = 0; i < replaced_count; ++i) before = std::min(before, shape(tets_[replaced[i]]));
